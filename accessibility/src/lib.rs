@@ -1,0 +1,2 @@
+//! accessibility: see the crate description.
+#![warn(missing_docs)]

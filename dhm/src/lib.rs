@@ -1,0 +1,2 @@
+//! dhm
+#![warn(missing_docs)]

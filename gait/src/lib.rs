@@ -1,0 +1,2 @@
+//! gait: see the crate description.
+#![warn(missing_docs)]

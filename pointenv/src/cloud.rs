@@ -1,0 +1,41 @@
+//! The point cloud type every reader produces and the model builder consumes.
+
+use glam::DVec3;
+
+/// A point cloud: f64 positions in metres, Z up, with optional per-point attributes.
+///
+/// Readers convert units, up axis and origin shift on the way in (see
+/// [`crate::io::ReadOptions`]), so a `PointCloud` is always in the project's frame.
+/// Attribute vectors, when present, have exactly one entry per position.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PointCloud {
+    /// Point positions (m).
+    pub positions: Vec<DVec3>,
+    /// Intensity per point, in the file's own scale, if the file has it.
+    pub intensity: Option<Vec<f32>>,
+    /// Colour per point (8-bit RGB), if the file has it.
+    pub colors: Option<Vec<[u8; 3]>>,
+}
+
+impl PointCloud {
+    /// A cloud of bare positions.
+    pub fn from_positions(positions: Vec<DVec3>) -> Self {
+        Self { positions, intensity: None, colors: None }
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// True when the cloud has no point.
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    /// Axis-aligned bounds `(min, max)`, or `None` for an empty cloud.
+    pub fn bounds(&self) -> Option<(DVec3, DVec3)> {
+        let first = *self.positions.first()?;
+        Some(self.positions.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))))
+    }
+}

@@ -1,0 +1,17 @@
+//! Environment model from a scanned point cloud (SPEC §1).
+//!
+//! * [`io`] reads PLY, PCD, LAS/LAZ, E57 and XYZ/CSV text into one [`PointCloud`].
+//! * [`EnvironmentBuilder`] turns a cloud into an [`EnvironmentModel`]: Q (voxel-downsampled,
+//!   with normals), W (walk-surface regions) and obstacles.
+//! * [`WalkSurface`] and [`ObstacleQuery`] are the seams: everything downstream asks the
+//!   environment only through them, so another map (a mesh, a BIM model) can drive it.
+//! * [`synth`] generates scanned synthetic buildings with their ground truth.
+#![warn(missing_docs)]
+
+pub mod cloud;
+pub mod error;
+pub mod io;
+pub mod synth;
+
+pub use cloud::PointCloud;
+pub use error::{Error, Result};

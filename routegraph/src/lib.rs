@@ -1,0 +1,2 @@
+//! routegraph: see the crate description.
+#![warn(missing_docs)]

@@ -1,0 +1,2 @@
+//! scanwalk facade
+#![warn(missing_docs)]
