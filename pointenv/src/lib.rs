@@ -11,7 +11,11 @@
 pub mod cloud;
 pub mod error;
 pub mod io;
+pub mod model;
+pub mod query;
 pub mod synth;
 
 pub use cloud::PointCloud;
 pub use error::{Error, Result};
+pub use model::{EnvironmentBuilder, EnvironmentModel, PointClass, Region};
+pub use query::{Cylinder, ObstacleQuery, RegionHit, RegionId, Support, SurfaceSample, WalkSurface};

@@ -1,0 +1,351 @@
+//! Region growing over surface layers: each connected, near-planar patch one region.
+//!
+//! A layer joins a region from a neighbouring column when its height is within
+//! `step_tolerance` of the neighbour's and within `plane_tolerance` of the region's fitted
+//! plane. The first keeps stair treads apart (a riser is a jump in height); the second
+//! splits a ramp from the floor at its foot (the slope changes). Where the scan is sparse
+//! (a layer with almost no neighbours, as on the far rings of a rotating lidar) the search
+//! reaches further, but only across free floor: never through a wall.
+
+use std::collections::VecDeque;
+
+use glam::DVec3;
+
+use super::layers::Layers;
+use super::plane::PlaneFit;
+use super::voxel::{Columns, VoxelGrid};
+
+/// Marks a layer or point that belongs to no region.
+pub(crate) const NONE: u32 = u32::MAX;
+
+/// Tolerances of region growing.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GrowParams {
+    pub step_tolerance: f64,
+    pub plane_tolerance: f64,
+    /// Largest reach, in columns, of the sparse-scan search.
+    pub sparse_reach: i64,
+    pub foot_height: f64,
+    pub head_height: f64,
+}
+
+/// A grown region: its layers and plane sums.
+#[derive(Debug, Clone)]
+pub(crate) struct Grown {
+    pub layers: Vec<u32>,
+    pub fit: PlaneFit,
+}
+
+/// True when the column `(ix, iy)` holds a point with height in `lo..=hi`.
+pub(crate) fn column_has_points_in(
+    q: &[DVec3],
+    cols: &Columns,
+    ix: i64,
+    iy: i64,
+    lo: f64,
+    hi: f64,
+) -> bool {
+    if ix < 0 || iy < 0 {
+        return false;
+    }
+    let run = cols.run(ix as u64, iy as u64);
+    let col = &q[run];
+    let first = col.partition_point(|p| p.z < lo);
+    col.get(first).is_some_and(|p| p.z <= hi)
+}
+
+/// True when the straight way from column `a` to column `b` at height `z` crosses no point
+/// between foot and head height: free floor, not a wall.
+pub(crate) fn free_path(
+    q: &[DVec3],
+    cols: &Columns,
+    a: (i64, i64),
+    b: (i64, i64),
+    z: f64,
+    p: &GrowParams,
+) -> bool {
+    let steps = (b.0 - a.0).abs().max((b.1 - a.1).abs());
+    (1..steps).all(|s| {
+        let t = s as f64 / steps as f64;
+        let x = a.0 + ((b.0 - a.0) as f64 * t).round() as i64;
+        let y = a.1 + ((b.1 - a.1) as f64 * t).round() as i64;
+        !column_has_points_in(q, cols, x, y, z + p.foot_height, z + p.head_height)
+    })
+}
+
+/// Grow all layers into regions. Returns the regions and each layer's region.
+pub(crate) fn grow(
+    q: &[DVec3],
+    cols: &Columns,
+    grid: &VoxelGrid,
+    layers: &Layers,
+    p: &GrowParams,
+) -> (Vec<Grown>, Vec<u32>) {
+    let n = layers.layers.len();
+    let mut owner = vec![NONE; n];
+    let mut regions: Vec<Grown> = Vec::new();
+    let mut queue = VecDeque::new();
+    let mut found: Vec<usize> = Vec::with_capacity(16);
+
+    for seed in 0..n {
+        if owner[seed] != NONE {
+            continue;
+        }
+        let id = regions.len() as u32;
+        let seed_point = layer_point(q, cols, grid, layers, seed);
+        let mut fit = PlaneFit::new(seed_point);
+        let mut plane = fit.plane();
+        let mut next_refit = 16.0;
+        let mut members = vec![seed as u32];
+        owner[seed] = id;
+        add_layer(&mut fit, q, layers, seed);
+        queue.push_back(seed);
+
+        while let Some(l) = queue.pop_front() {
+            if fit.count() >= next_refit {
+                plane = fit.plane();
+                next_refit = fit.count() * 1.5;
+            }
+            let z = layers.layers[l].z;
+            let (ix, iy) = layers.column_xy(cols, l);
+            let (ix, iy) = (ix as i64, iy as i64);
+            let accepts = |m: usize, x: i64, y: i64| {
+                let zm = layers.layers[m].z;
+                let c = grid.column_centre(x as u64, y as u64);
+                (zm - z).abs() <= p.step_tolerance
+                    && (zm - plane.z_at(c.x, c.y)).abs() <= p.plane_tolerance
+            };
+            found.clear();
+            for (dx, dy) in RING1 {
+                let (x, y) = (ix + dx, iy + dy);
+                if let Some(j) = column(cols, x, y) {
+                    found.extend(layers.of_column(j).filter(|&m| accepts(m, x, y)));
+                }
+            }
+            if found.len() < 3 && p.sparse_reach > 1 {
+                // A sparse spot: look further, across free floor only.
+                'reach: for r in 2..=p.sparse_reach {
+                    let before = found.len();
+                    for (x, y) in ring(ix, iy, r) {
+                        let Some(j) = column(cols, x, y) else { continue };
+                        for m in layers.of_column(j) {
+                            if accepts(m, x, y) && free_path(q, cols, (ix, iy), (x, y), z, p) {
+                                found.push(m);
+                            }
+                        }
+                    }
+                    if found.len() > before {
+                        break 'reach;
+                    }
+                }
+            }
+            for &m in &found {
+                if owner[m] == NONE {
+                    owner[m] = id;
+                    members.push(m as u32);
+                    add_layer(&mut fit, q, layers, m);
+                    queue.push_back(m);
+                }
+            }
+        }
+        regions.push(Grown { layers: members, fit });
+    }
+    (regions, owner)
+}
+
+const RING1: [(i64, i64); 8] =
+    [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)];
+
+/// The columns at Chebyshev distance exactly `r` from `(x, y)`.
+fn ring(x: i64, y: i64, r: i64) -> impl Iterator<Item = (i64, i64)> {
+    (-r..=r).flat_map(move |dx| {
+        let edge = dx.abs() == r;
+        let dys: Vec<i64> = if edge { (-r..=r).collect() } else { vec![-r, r] };
+        dys.into_iter().map(move |dy| (x + dx, y + dy))
+    })
+}
+
+#[inline]
+pub(crate) fn column(cols: &Columns, x: i64, y: i64) -> Option<usize> {
+    if x < 0 || y < 0 {
+        return None;
+    }
+    cols.index_of(x as u64, y as u64)
+}
+
+fn add_layer(fit: &mut PlaneFit, q: &[DVec3], layers: &Layers, l: usize) {
+    for &i in layers.points_of(l) {
+        fit.add(q[i as usize]);
+    }
+}
+
+fn layer_point(q: &[DVec3], cols: &Columns, grid: &VoxelGrid, layers: &Layers, l: usize) -> DVec3 {
+    let (ix, iy) = layers.column_xy(cols, l);
+    let c = grid.column_centre(ix, iy);
+    let _ = q;
+    DVec3::new(c.x, c.y, layers.layers[l].z)
+}
+
+/// The lowest surface layer in each coarse cell of the plan, to ask "is there anything to
+/// stand on far below?" where the scan is too sparse to have it in the same column.
+pub(crate) struct CoarseHeights {
+    factor: u64,
+    lowest: rustc_hash::FxHashMap<(u64, u64), f64>,
+}
+
+impl CoarseHeights {
+    /// Cells of `factor × factor` columns.
+    pub fn build(cols: &Columns, layers: &Layers, factor: u64) -> Self {
+        let factor = factor.max(1);
+        let mut lowest: rustc_hash::FxHashMap<(u64, u64), f64> = Default::default();
+        for l in 0..layers.layers.len() {
+            let (ix, iy) = layers.column_xy(cols, l);
+            let z = layers.layers[l].z;
+            let e = lowest.entry((ix / factor, iy / factor)).or_insert(z);
+            *e = e.min(z);
+        }
+        Self { factor, lowest }
+    }
+
+    fn lowest(&self, ix: u64, iy: u64) -> Option<f64> {
+        self.lowest.get(&(ix / self.factor, iy / self.factor)).copied()
+    }
+}
+
+/// Whether a grown region is a ceiling rather than a walk surface.
+///
+/// A floor has walls and furniture rising from its edges; a ceiling has walls hanging down
+/// from them, and a walk surface well below it. Both must hold: a landing or a platform
+/// whose edges drop away, but with nothing under it to stand on, stays a walk surface.
+pub(crate) fn is_ceiling(
+    q: &[DVec3],
+    cols: &Columns,
+    layers: &Layers,
+    candidate: &[bool],
+    region: &Grown,
+    floors: &CoarseHeights,
+    min_headroom: f64,
+) -> bool {
+    const NEAR: f64 = 0.05;
+    const FAR: f64 = 0.4;
+    let mut seen = rustc_hash::FxHashSet::default();
+    let (mut above, mut below, mut over_floor) = (0u32, 0u32, 0usize);
+    for &l in &region.layers {
+        let l = l as usize;
+        let z = layers.layers[l].z;
+        let j = layers.layers[l].col as usize;
+        let _ = j;
+        let (ix, iy) = layers.column_xy(cols, l);
+        if floors.lowest(ix, iy).is_some_and(|low| low < z - min_headroom) {
+            over_floor += 1;
+        }
+        for (dx, dy) in RING1.iter().chain(&[(0, 0)]) {
+            let (x, y) = (ix as i64 + dx, iy as i64 + dy);
+            let Some(j) = column(cols, x, y) else { continue };
+            if !seen.insert(j) {
+                continue;
+            }
+            let (_, s, e) = cols.ranges[j];
+            let col = &q[s as usize..e as usize];
+            let first = col.partition_point(|p| p.z < z - FAR);
+            for (k, p) in col[first..].iter().enumerate() {
+                if p.z > z + FAR {
+                    break;
+                }
+                if candidate[s as usize + first + k] {
+                    continue;
+                }
+                if p.z > z + NEAR {
+                    above += 1;
+                } else if p.z < z - NEAR {
+                    below += 1;
+                }
+            }
+        }
+    }
+    let hangs = below >= 8 && below > 2 * above;
+    hangs && over_floor * 10 >= region.layers.len() * 3
+}
+
+/// Hand the edge layers that a region took from a neighbouring surface back to it.
+///
+/// Growing from a floor takes the foot of a ramp until the ramp leaves the floor's plane
+/// tolerance. Once every plane is fitted, layers farther than `tolerance` from their
+/// region's plane are released, and released layers join the neighbouring region whose
+/// plane fits them best (within `tolerance`), column by column. Layers that fit nothing are
+/// left out of every region.
+pub(crate) fn refine(
+    cols: &Columns,
+    grid: &VoxelGrid,
+    layers: &Layers,
+    regions: &mut Vec<Grown>,
+    owner: &mut [u32],
+    p: &GrowParams,
+    q: &[DVec3],
+) {
+    const WELL_FITTED: f64 = 50.0;
+    const PASSES: usize = 24;
+    let tolerance = p.plane_tolerance / 2.0;
+    let planes: Vec<_> = regions.iter().map(|g| g.fit.plane()).collect();
+    let residual = |l: usize, r: u32| {
+        let (ix, iy) = layers.column_xy(cols, l);
+        let c = grid.column_centre(ix, iy);
+        (layers.layers[l].z - planes[r as usize].z_at(c.x, c.y)).abs()
+    };
+    let mut loose: Vec<usize> = Vec::new();
+    for (l, o) in owner.iter_mut().enumerate() {
+        if *o != NONE
+            && regions[*o as usize].fit.count() >= WELL_FITTED
+            && residual(l, *o) > tolerance
+        {
+            *o = NONE;
+            loose.push(l);
+        }
+    }
+    if loose.is_empty() {
+        return;
+    }
+    for _ in 0..PASSES {
+        let mut joins = Vec::new();
+        for &l in &loose {
+            let (ix, iy) = layers.column_xy(cols, l);
+            let z = layers.layers[l].z;
+            let mut best: Option<(f64, u32)> = None;
+            for (dx, dy) in RING1 {
+                let Some(j) = column(cols, ix as i64 + dx, iy as i64 + dy) else { continue };
+                for m in layers.of_column(j) {
+                    let r = owner[m];
+                    if r == NONE || (layers.layers[m].z - z).abs() > p.step_tolerance {
+                        continue;
+                    }
+                    let e = residual(l, r);
+                    if e <= tolerance && best.is_none_or(|b| e < b.0) {
+                        best = Some((e, r));
+                    }
+                }
+            }
+            if let Some((_, r)) = best {
+                joins.push((l, r));
+            }
+        }
+        if joins.is_empty() {
+            break;
+        }
+        for &(l, r) in &joins {
+            owner[l] = r;
+        }
+        loose.retain(|&l| owner[l] == NONE);
+    }
+    // Rebuild each region's layers and plane sums from the final owners.
+    for g in regions.iter_mut() {
+        g.layers.clear();
+        g.fit = PlaneFit::new(g.fit.mean());
+    }
+    for (l, &o) in owner.iter().enumerate() {
+        if o != NONE {
+            let g = &mut regions[o as usize];
+            g.layers.push(l as u32);
+            add_layer(&mut g.fit, q, layers, l);
+        }
+    }
+}

@@ -1,0 +1,240 @@
+//! Unit normals of Q by principal component analysis of each point's neighbourhood.
+//!
+//! Neighbours are gathered column by column from the key-sorted cloud (see
+//! [`super::voxel::Columns`]): the neighbour columns are looked up once per column, and
+//! inside each the height window is found by binary search. A neighbourhood that is too
+//! small or nearly a line (sparse scan rings) is retried with a wider radius.
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use super::voxel::{unpack_column, Columns};
+
+/// Normals and the PCA "flatness" of each point of a key-sorted cloud.
+pub(crate) struct NormalField {
+    pub normals: Vec<DVec3>,
+}
+
+/// Estimate normals for the key-sorted cloud `q` (voxel `size`), with neighbourhoods of
+/// `radius_voxels` voxels first, widened up to `max_radius_voxels` for sparse spots.
+/// Normals point up (`z ≥ 0`); a vertical normal's sign is made deterministic (`x ≥ 0`,
+/// then `y ≥ 0`).
+pub(crate) fn estimate(
+    q: &[DVec3],
+    cols: &Columns,
+    size: f64,
+    radius_voxels: u64,
+    max_radius_voxels: u64,
+) -> NormalField {
+    let normals = cols
+        .ranges
+        .par_iter()
+        .flat_map_iter(|&(ck, s, e)| {
+            let (ix, iy) = unpack_column(ck);
+            let near = Neighbourhood::gather(cols, ix, iy, radius_voxels);
+            (s as usize..e as usize).map(move |i| {
+                let p = q[i];
+                let r = radius_voxels as f64 * size;
+                match near.fit(q, p, r) {
+                    Some(n) => n,
+                    None => wider_fit(q, cols, ix, iy, p, size, radius_voxels, max_radius_voxels),
+                }
+            })
+        })
+        .collect();
+    NormalField { normals }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn wider_fit(
+    q: &[DVec3],
+    cols: &Columns,
+    ix: u64,
+    iy: u64,
+    p: DVec3,
+    size: f64,
+    radius_voxels: u64,
+    max_radius_voxels: u64,
+) -> DVec3 {
+    let mut rv = radius_voxels.max(1) * 2;
+    while rv <= max_radius_voxels {
+        let near = Neighbourhood::gather(cols, ix, iy, rv);
+        if let Some(n) = near.fit(q, p, rv as f64 * size) {
+            return n;
+        }
+        rv *= 2;
+    }
+    // An isolated point: no surface to speak of. Up is the least harmful guess, and such a
+    // point has too few neighbours to join a walk region anyway.
+    DVec3::Z
+}
+
+/// The runs of the columns around one column.
+struct Neighbourhood {
+    runs: Vec<std::ops::Range<usize>>,
+}
+
+impl Neighbourhood {
+    fn gather(cols: &Columns, ix: u64, iy: u64, r: u64) -> Self {
+        let mut runs = Vec::with_capacity(((2 * r + 1) * (2 * r + 1)) as usize);
+        for x in ix.saturating_sub(r)..=ix + r {
+            for y in iy.saturating_sub(r)..=iy + r {
+                let run = cols.run(x, y);
+                if !run.is_empty() {
+                    runs.push(run);
+                }
+            }
+        }
+        Self { runs }
+    }
+
+    /// PCA normal of the points within `r` of `p`, or `None` when they are too few or lie
+    /// nearly on a line.
+    fn fit(&self, q: &[DVec3], p: DVec3, r: f64) -> Option<DVec3> {
+        let r2 = r * r;
+        let mut n = 0u32;
+        let mut sum = DVec3::ZERO;
+        let mut sxx = 0.0;
+        let mut sxy = 0.0;
+        let mut sxz = 0.0;
+        let mut syy = 0.0;
+        let mut syz = 0.0;
+        let mut szz = 0.0;
+        for run in &self.runs {
+            let col = &q[run.clone()];
+            // Columns are sorted by height: skip to the window [z - r, z + r].
+            let first = col.partition_point(|c| c.z < p.z - r);
+            for c in &col[first..] {
+                if c.z > p.z + r {
+                    break;
+                }
+                let d = *c - p;
+                if d.length_squared() <= r2 {
+                    n += 1;
+                    sum += d;
+                    sxx += d.x * d.x;
+                    sxy += d.x * d.y;
+                    sxz += d.x * d.z;
+                    syy += d.y * d.y;
+                    syz += d.y * d.z;
+                    szz += d.z * d.z;
+                }
+            }
+        }
+        if n < 5 {
+            return None;
+        }
+        let k = f64::from(n);
+        let m = sum / k;
+        let cov = [
+            sxx / k - m.x * m.x,
+            sxy / k - m.x * m.y,
+            sxz / k - m.x * m.z,
+            syy / k - m.y * m.y,
+            syz / k - m.y * m.z,
+            szz / k - m.z * m.z,
+        ];
+        let (normal, [lo, mid, hi]) = smallest_eigenvector(cov);
+        // A neighbourhood spread along a line (one scan ring) fixes no plane.
+        if mid < 0.05 * hi || !(hi > 0.0) {
+            return None;
+        }
+        let _ = lo;
+        Some(orient(normal))
+    }
+}
+
+/// Up for floors; a deterministic sign for walls.
+fn orient(n: DVec3) -> DVec3 {
+    let flip = if n.z.abs() > 1e-9 {
+        n.z < 0.0
+    } else if n.x.abs() > 1e-9 {
+        n.x < 0.0
+    } else {
+        n.y < 0.0
+    };
+    if flip {
+        -n
+    } else {
+        n
+    }
+}
+
+/// Eigenvector of the smallest eigenvalue of a symmetric 3×3 matrix given as
+/// `[xx, xy, xz, yy, yz, zz]`, and the eigenvalues in ascending order.
+///
+/// Closed form (trigonometric eigenvalues, then a cross product of two rows of `A − λI`):
+/// about ten times faster than an iterative solver, which matters for millions of points.
+pub(crate) fn smallest_eigenvector(a: [f64; 6]) -> (DVec3, [f64; 3]) {
+    let [a00, a01, a02, a11, a12, a22] = a;
+    let p1 = a01 * a01 + a02 * a02 + a12 * a12;
+    let q = (a00 + a11 + a22) / 3.0;
+    let p2 = (a00 - q).powi(2) + (a11 - q).powi(2) + (a22 - q).powi(2) + 2.0 * p1;
+    if p2 <= 1e-30 * (q * q).max(1e-300) {
+        return (DVec3::Z, [q, q, q]);
+    }
+    let p = (p2 / 6.0).sqrt();
+    let b00 = (a00 - q) / p;
+    let b11 = (a11 - q) / p;
+    let b22 = (a22 - q) / p;
+    let b01 = a01 / p;
+    let b02 = a02 / p;
+    let b12 = a12 / p;
+    let det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02)
+        + b02 * (b01 * b12 - b11 * b02);
+    let r = (det / 2.0).clamp(-1.0, 1.0);
+    let phi = r.acos() / 3.0;
+    let hi = q + 2.0 * p * phi.cos();
+    let lo = q + 2.0 * p * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+    let mid = 3.0 * q - hi - lo;
+
+    let r0 = DVec3::new(a00 - lo, a01, a02);
+    let r1 = DVec3::new(a01, a11 - lo, a12);
+    let r2 = DVec3::new(a02, a12, a22 - lo);
+    let c = [r0.cross(r1), r0.cross(r2), r1.cross(r2)];
+    let best = c.iter().copied().max_by(|u, v| u.length_squared().total_cmp(&v.length_squared()));
+    let v = best.unwrap_or(DVec3::Z);
+    let len = v.length();
+    let v = if len > 0.0 && len.is_finite() { v / len } else { DVec3::Z };
+    (v, [lo, mid, hi])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn mat(a: [f64; 6]) -> nalgebra::Matrix3<f64> {
+        nalgebra::Matrix3::new(a[0], a[1], a[2], a[1], a[3], a[4], a[2], a[4], a[5])
+    }
+
+    proptest! {
+        #[test]
+        fn closed_form_matches_nalgebra(
+            a in proptest::array::uniform6(-1.0f64..1.0),
+        ) {
+            // Make it a covariance-like (positive semi-definite) matrix.
+            let m = mat(a);
+            let c = m * m.transpose();
+            let packed = [c[(0, 0)], c[(0, 1)], c[(0, 2)], c[(1, 1)], c[(1, 2)], c[(2, 2)]];
+            let (v, [lo, _, hi]) = smallest_eigenvector(packed);
+            let eig = nalgebra::SymmetricEigen::new(c);
+            let min = eig.eigenvalues.min();
+            prop_assert!((lo - min).abs() < 1e-6 * (1.0 + hi.abs()));
+            // A v = lo v, when the smallest eigenvalue is well separated.
+            let mut sorted: Vec<f64> = eig.eigenvalues.iter().copied().collect();
+            sorted.sort_by(f64::total_cmp);
+            if sorted[1] - sorted[0] > 1e-3 * (1.0 + sorted[2]) {
+                let av = c * nalgebra::Vector3::new(v.x, v.y, v.z);
+                let res = (av - nalgebra::Vector3::new(v.x, v.y, v.z) * lo).norm();
+                prop_assert!(res < 1e-5 * (1.0 + sorted[2]), "residual {res}");
+            }
+        }
+    }
+
+    #[test]
+    fn plane_normal_is_up() {
+        let (v, _) = smallest_eigenvector([1.0, 0.0, 0.0, 1.0, 0.0, 1e-6]);
+        assert!((orient(v) - DVec3::Z).length() < 1e-9);
+    }
+}

@@ -1,0 +1,55 @@
+//! The surface index: for each voxel column, the walk surfaces over it and their heights.
+
+use rustc_hash::FxHashMap;
+
+use super::voxel::pack_column;
+
+/// One walk surface over a column.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ColumnSurface {
+    pub region: u32,
+    pub z: f32,
+    /// True when the column was filled by gap bridging (no own point there).
+    pub bridged: bool,
+}
+
+/// Column → the walk surfaces over it.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SurfaceIndex {
+    map: FxHashMap<u64, (u32, u32)>,
+    entries: Vec<ColumnSurface>,
+}
+
+impl SurfaceIndex {
+    /// Build from `(ix, iy, surface)` triples in any order.
+    pub fn build(mut items: Vec<(u64, u64, ColumnSurface)>) -> Self {
+        items.sort_unstable_by_key(|&(x, y, _)| pack_column(x, y));
+        let mut map = FxHashMap::default();
+        let mut entries = Vec::with_capacity(items.len());
+        let mut i = 0;
+        while i < items.len() {
+            let key = pack_column(items[i].0, items[i].1);
+            let start = entries.len() as u32;
+            while i < items.len() && pack_column(items[i].0, items[i].1) == key {
+                entries.push(items[i].2);
+                i += 1;
+            }
+            map.insert(key, (start, entries.len() as u32));
+        }
+        Self { map, entries }
+    }
+
+    /// The surfaces over column `(ix, iy)`.
+    #[inline]
+    pub fn at_column(&self, ix: u64, iy: u64) -> &[ColumnSurface] {
+        match self.map.get(&pack_column(ix, iy)) {
+            Some(&(s, e)) => &self.entries[s as usize..e as usize],
+            None => &[],
+        }
+    }
+
+    /// Number of (column, surface) entries.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+}

@@ -1,0 +1,243 @@
+//! Voxel-grid downsampling: one point per occupied voxel, at the centroid of its points.
+//!
+//! Points are keyed by a packed `u64` voxel index and sorted; one linear pass then averages
+//! each run of equal keys. The resulting Q is in key order (x-major, then y, then z), so
+//! every vertical column of voxels is one contiguous run of Q: the [`Columns`] index and
+//! all later neighbourhood work rely on that order.
+
+use glam::DVec3;
+use rayon::prelude::*;
+use rustc_hash::FxHashMap;
+
+use crate::error::{Error, Result};
+
+/// Bits per axis in a packed voxel key.
+const AXIS_BITS: u32 = 21;
+const AXIS_MASK: u64 = (1 << AXIS_BITS) - 1;
+/// Largest voxel index along one axis.
+pub(crate) const AXIS_MAX: u64 = AXIS_MASK;
+
+/// A regular grid of cubic voxels anchored at `origin`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct VoxelGrid {
+    pub origin: DVec3,
+    pub size: f64,
+}
+
+impl VoxelGrid {
+    /// A grid that covers `lo..=hi` with voxels of `size`, or an error when the extent needs
+    /// more than 2^21 voxels along an axis (shift the origin or use coarser voxels).
+    pub fn covering(lo: DVec3, hi: DVec3, size: f64) -> Result<Self> {
+        // One voxel of margin so that neighbour offsets of boundary points stay in range.
+        let origin = lo - DVec3::splat(size);
+        let cells = ((hi - origin) / size).ceil() + 1.0;
+        let widest = cells.max_element();
+        if !(widest < AXIS_MAX as f64) {
+            return Err(Error::InvalidParameter {
+                name: "voxel_size",
+                value: size,
+                reason: "the cloud's extent needs more than 2^21 voxels along one axis; \
+                         use a larger voxel or crop the cloud",
+            });
+        }
+        Ok(Self { origin, size })
+    }
+
+    /// Integer voxel coordinates of a point inside the grid.
+    #[inline]
+    pub fn index(&self, p: DVec3) -> [u64; 3] {
+        let r = ((p - self.origin) / self.size).floor();
+        [r.x as u64, r.y as u64, r.z as u64]
+    }
+
+    /// Packed key of a point inside the grid.
+    #[inline]
+    pub fn key(&self, p: DVec3) -> u64 {
+        let [x, y, z] = self.index(p);
+        pack(x, y, z)
+    }
+
+    /// Centre of the column `(ix, iy)` in the xy plane.
+    #[inline]
+    pub fn column_centre(&self, ix: u64, iy: u64) -> glam::DVec2 {
+        glam::DVec2::new(
+            self.origin.x + (ix as f64 + 0.5) * self.size,
+            self.origin.y + (iy as f64 + 0.5) * self.size,
+        )
+    }
+
+    /// Column indices `(ix, iy)` of an xy position, or `None` outside the grid.
+    #[inline]
+    pub fn column_of(&self, x: f64, y: f64) -> Option<(u64, u64)> {
+        let fx = ((x - self.origin.x) / self.size).floor();
+        let fy = ((y - self.origin.y) / self.size).floor();
+        let inside = |f: f64| f >= 0.0 && f < AXIS_MAX as f64;
+        (inside(fx) && inside(fy)).then_some((fx as u64, fy as u64))
+    }
+}
+
+#[inline]
+pub(crate) fn pack(x: u64, y: u64, z: u64) -> u64 {
+    (x << (2 * AXIS_BITS)) | (y << AXIS_BITS) | z
+}
+
+/// The column part `(ix, iy)` of a packed key, itself packed.
+#[inline]
+pub(crate) fn column_key(key: u64) -> u64 {
+    key >> AXIS_BITS
+}
+
+#[inline]
+pub(crate) fn pack_column(ix: u64, iy: u64) -> u64 {
+    (ix << AXIS_BITS) | iy
+}
+
+#[inline]
+pub(crate) fn unpack_column(c: u64) -> (u64, u64) {
+    (c >> AXIS_BITS, c & AXIS_MASK)
+}
+
+/// Downsample `points` (all finite, all inside `grid`) to one centroid per voxel, in key
+/// order. Returns the points and their keys.
+pub(crate) fn downsample(points: &[DVec3], grid: &VoxelGrid) -> (Vec<DVec3>, Vec<u64>) {
+    let mut keyed: Vec<(u64, u32)> =
+        points.par_iter().enumerate().map(|(i, p)| (grid.key(*p), i as u32)).collect();
+    keyed.par_sort_unstable_by_key(|&(k, _)| k);
+
+    // Split the sorted keys into chunks on run boundaries and average each chunk in parallel.
+    let chunk_starts = run_aligned_chunks(&keyed, rayon::current_num_threads() * 8);
+    let parts: Vec<(Vec<DVec3>, Vec<u64>)> = chunk_starts
+        .par_windows(2)
+        .map(|w| {
+            let slice = &keyed[w[0]..w[1]];
+            let mut out = Vec::new();
+            let mut keys = Vec::new();
+            let mut i = 0;
+            while i < slice.len() {
+                let key = slice[i].0;
+                let mut sum = DVec3::ZERO;
+                let mut n = 0u32;
+                while i < slice.len() && slice[i].0 == key {
+                    sum += points[slice[i].1 as usize];
+                    n += 1;
+                    i += 1;
+                }
+                out.push(sum / f64::from(n));
+                keys.push(key);
+            }
+            (out, keys)
+        })
+        .collect();
+    let total: usize = parts.iter().map(|p| p.0.len()).sum();
+    let mut q = Vec::with_capacity(total);
+    let mut keys = Vec::with_capacity(total);
+    for (p, k) in parts {
+        q.extend(p);
+        keys.extend(k);
+    }
+    (q, keys)
+}
+
+/// Chunk boundaries (first index of each chunk, then `len`) that never split a run of equal
+/// keys.
+fn run_aligned_chunks(keyed: &[(u64, u32)], chunks: usize) -> Vec<usize> {
+    let n = keyed.len();
+    let step = (n / chunks.max(1)).max(1);
+    let mut starts = vec![0];
+    let mut next = step;
+    while next < n {
+        let mut b = next;
+        while b < n && keyed[b].0 == keyed[b - 1].0 {
+            b += 1;
+        }
+        if b < n && b > *starts.last().unwrap_or(&0) {
+            starts.push(b);
+        }
+        next = b + step;
+    }
+    starts.push(n);
+    starts
+}
+
+/// Index of the vertical voxel columns of a key-sorted cloud: each column is one contiguous
+/// run of points, sorted by height.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Columns {
+    /// Column key → index into `ranges`.
+    map: FxHashMap<u64, u32>,
+    /// Per column: packed `(ix, iy)` and the `start..end` run in the cloud.
+    pub ranges: Vec<(u64, u32, u32)>,
+}
+
+impl Columns {
+    /// Build from the keys of a key-sorted cloud.
+    pub fn from_sorted_keys(keys: &[u64]) -> Self {
+        let mut ranges: Vec<(u64, u32, u32)> = Vec::new();
+        for (i, &k) in keys.iter().enumerate() {
+            let c = column_key(k);
+            match ranges.last_mut() {
+                Some(last) if last.0 == c => last.2 = i as u32 + 1,
+                _ => ranges.push((c, i as u32, i as u32 + 1)),
+            }
+        }
+        let mut map = FxHashMap::default();
+        map.reserve(ranges.len());
+        for (j, r) in ranges.iter().enumerate() {
+            map.insert(r.0, j as u32);
+        }
+        Self { map, ranges }
+    }
+
+    /// The run of points in column `(ix, iy)`, empty when the column holds none.
+    #[inline]
+    pub fn run(&self, ix: u64, iy: u64) -> std::ops::Range<usize> {
+        match self.map.get(&pack_column(ix, iy)) {
+            Some(&j) => {
+                let (_, s, e) = self.ranges[j as usize];
+                s as usize..e as usize
+            }
+            None => 0..0,
+        }
+    }
+
+    /// Index into `ranges` of column `(ix, iy)`.
+    #[inline]
+    pub fn index_of(&self, ix: u64, iy: u64) -> Option<usize> {
+        self.map.get(&pack_column(ix, iy)).map(|&j| j as usize)
+    }
+
+    /// Number of non-empty columns.
+    pub fn len(&self) -> usize {
+        self.ranges.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_centroid_per_voxel_in_column_order() {
+        let pts = vec![
+            DVec3::new(0.01, 0.01, 0.01),
+            DVec3::new(0.03, 0.03, 0.03),
+            DVec3::new(0.51, 0.01, 0.01),
+            DVec3::new(0.01, 0.01, 1.01),
+        ];
+        let grid = VoxelGrid::covering(DVec3::ZERO, DVec3::splat(1.1), 0.05).unwrap();
+        let (q, keys) = downsample(&pts, &grid);
+        assert_eq!(q.len(), 3);
+        assert!((q[0] - DVec3::splat(0.02)).length() < 1e-12);
+        assert!(keys.windows(2).all(|w| w[0] < w[1]));
+        let cols = Columns::from_sorted_keys(&keys);
+        assert_eq!(cols.len(), 2);
+        let [ix, iy, _] = grid.index(q[0]);
+        assert_eq!(cols.run(ix, iy).len(), 2, "two voxels stacked in one column");
+    }
+
+    #[test]
+    fn huge_extent_is_an_error() {
+        let r = VoxelGrid::covering(DVec3::ZERO, DVec3::splat(1e6), 0.05);
+        assert!(matches!(r, Err(Error::InvalidParameter { name: "voxel_size", .. })));
+    }
+}

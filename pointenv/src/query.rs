@@ -1,0 +1,105 @@
+//! The query traits: the seams through which everything downstream sees the environment.
+//!
+//! [`EnvironmentModel`](crate::EnvironmentModel) implements both; a tool with its own map
+//! (a mesh, a BIM model) can implement them and drive route search and walking unchanged.
+
+use glam::{DVec2, DVec3};
+use serde::{Deserialize, Serialize};
+
+/// Index of a walk-surface region W_k.
+pub type RegionId = u32;
+
+/// A vertical cylinder: a disk of `radius` around `centre.xy`, from `z_min` to `z_max`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Cylinder {
+    /// Axis position (only x and y are used).
+    pub centre: DVec2,
+    /// Radius (m).
+    pub radius: f64,
+    /// Bottom height (m).
+    pub z_min: f64,
+    /// Top height (m).
+    pub z_max: f64,
+}
+
+impl Cylinder {
+    /// The cylinder of `radius` centred on `centre`, reaching `half_height` above and below.
+    pub fn around(centre: DVec3, radius: f64, half_height: f64) -> Self {
+        Self {
+            centre: centre.truncate(),
+            radius,
+            z_min: centre.z - half_height,
+            z_max: centre.z + half_height,
+        }
+    }
+
+    /// True when `p` lies inside (boundary included).
+    pub fn contains(&self, p: DVec3) -> bool {
+        p.z >= self.z_min
+            && p.z <= self.z_max
+            && p.truncate().distance_squared(self.centre) <= self.radius * self.radius
+    }
+}
+
+/// A region's share of the points inside a cylinder.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RegionHit {
+    /// The region.
+    pub region: RegionId,
+    /// How many of its points lie inside.
+    pub count: usize,
+    /// Centroid of those points.
+    pub centroid: DVec3,
+}
+
+/// The walk surface found under a point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Support {
+    /// Surface height (m).
+    pub z: f64,
+    /// The region.
+    pub region: RegionId,
+    /// True when the spot is a bridged gap (no scanned point there, the surface was
+    /// continued over a blind spot or shadow).
+    pub bridged: bool,
+}
+
+/// A sample point of the walk surfaces, for building a route graph.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SurfaceSample {
+    /// Position on the surface (m).
+    pub position: DVec3,
+    /// The region.
+    pub region: RegionId,
+}
+
+/// Walk surfaces W: where a foot can stand.
+pub trait WalkSurface {
+    /// Regions with points inside `cyl`, most points first (ties by region id), each with
+    /// the centroid of its points inside. Empty when none (or `cyl` is not finite).
+    fn regions_in_cylinder(&self, cyl: &Cylinder) -> Vec<RegionHit>;
+
+    /// The surface under `xy` whose height is nearest to `near_z`, within `max_dz`.
+    fn support(&self, xy: DVec2, near_z: f64, max_dz: f64) -> Option<Support>;
+
+    /// The highest surface under `p` that is not above `p.z + tolerance`.
+    fn support_below(&self, p: DVec3, tolerance: f64) -> Option<Support>;
+
+    /// Number of regions; ids are `0..region_count()`.
+    fn region_count(&self) -> usize;
+
+    /// Samples of every region on a square lattice of `spacing` metres (at least one per
+    /// region), for graph building.
+    fn surface_samples(&self, spacing: f64) -> Vec<SurfaceSample>;
+}
+
+/// Obstacles: what a body must keep clear of.
+pub trait ObstacleQuery {
+    /// Horizontal distance from `at` to the nearest obstacle point whose height lies
+    /// between `at.z + foot` and `at.z + head`; `max_radius` when none is nearer.
+    fn clearance(&self, at: DVec3, foot: f64, head: f64, max_radius: f64) -> f64;
+
+    /// 3D distance from the segment `a`–`b` (a body segment's axis) to the nearest obstacle
+    /// point; `max_radius` when none is nearer.
+    fn segment_clearance(&self, a: DVec3, b: DVec3, max_radius: f64) -> f64;
+}
