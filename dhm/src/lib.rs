@@ -1,2 +1,28 @@
-//! dhm
+#![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
+
+pub mod anthropometry;
+pub mod body;
+pub mod bvh;
+pub mod error;
+pub mod fk;
+pub mod ik;
+pub mod joint;
+pub mod pose;
+pub mod skeleton;
+
+pub use anthropometry::{DumasTable, Gyration, Segment, SegmentRow, Sex};
+pub use body::{Body, BodyDimensions, BodySegment};
+pub use bvh::{BvhOptions, BvhUnits, Motion};
+pub use error::{Error, Result};
+pub use fk::WorldTransforms;
+pub use ik::{
+    Anchor, CcdIk, IkGoal, IkOutcome, IkSolution, IkSolver, TwoLinkLegIk, TwoLinkOutcome,
+    HIP_SYMMETRY_COUPLING,
+};
+pub use joint::{
+    Axis, Dof, DofSpec, Joint, JointLimits, LegDofs, Side, DOF_COUNT, JOINT_COUNT, JOINT_DOF_COUNT,
+    ROOT_DOF_COUNT,
+};
+pub use pose::Pose;
+pub use skeleton::{FootPoint, Skeleton};

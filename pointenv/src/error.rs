@@ -47,6 +47,30 @@ pub enum Error {
         dropped: u64,
     },
 
+    /// The file uses a feature of its format that this crate does not read or write
+    /// (a PLY vertex without `x`, a LAS coordinate outside the integer range, ...).
+    #[error("{path}: {format}: {what} is not supported")]
+    Unsupported {
+        /// The file.
+        path: PathBuf,
+        /// The format ("PLY", "LAS", ...).
+        format: &'static str,
+        /// What is not supported, naming the field or value.
+        what: String,
+    },
+    /// Per-point data handed to a writer does not have one value per point.
+    #[error("{path}: field `{field}` has {found} values for {expected} points")]
+    FieldLength {
+        /// The file being written.
+        path: PathBuf,
+        /// The field's name (`intensity`, `colors` or an extra scalar field).
+        field: String,
+        /// Points in the cloud.
+        expected: usize,
+        /// Values given.
+        found: usize,
+    },
+
     // ---- environment model -----------------------------------------------------------
     /// A builder parameter is out of its valid range.
     #[error("invalid parameter `{name}` = {value}: {reason}")]
@@ -73,6 +97,19 @@ pub enum Error {
         q_points: usize,
         /// Area of the largest candidate patch.
         largest_patch_m2: f64,
+    },
+
+    // ---- synthetic buildings -----------------------------------------------------------
+    /// A synthetic-building spec ([`crate::synth::OfficeSpec`]) or scan option
+    /// ([`crate::synth::ScanOptions`]) is invalid or does not fit the building.
+    #[error("invalid synthetic building: `{field}` = {value}: {reason}")]
+    InvalidSpec {
+        /// The field at fault, as spelled in the spec (`door_widths_m.room_s2`, ...).
+        field: String,
+        /// The value given, as text.
+        value: String,
+        /// Why it is invalid, with the allowed range or the space available.
+        reason: String,
     },
 }
 

@@ -18,4 +18,6 @@ pub mod synth;
 pub use cloud::PointCloud;
 pub use error::{Error, Result};
 pub use model::{EnvironmentBuilder, EnvironmentModel, PointClass, Region};
-pub use query::{Cylinder, ObstacleQuery, RegionHit, RegionId, Support, SurfaceSample, WalkSurface};
+pub use query::{
+    Cylinder, ObstacleQuery, RegionHit, RegionId, Support, SurfaceSample, WalkSurface,
+};

@@ -126,7 +126,7 @@ impl Ctx<'_> {
 
     fn dilate(&self, region: &Grown) -> Dilation {
         let raster = Raster::around(self, region);
-        let plane = region.fit.plane();
+        let plane = bridge_plane(region);
         let n = raster.len();
         let mut own = vec![false; n];
         let mut dist = vec![u32::MAX; n];
@@ -137,7 +137,15 @@ impl Ctx<'_> {
             let i = raster.idx(x as i64, y as i64);
             own[i] = true;
             dist[i] = 0;
-            heap.push(Reverse((0u32, i as u32)));
+        }
+        // Only the region's edge seeds the dilation: inside it there is nothing to reach.
+        for &l in &region.layers {
+            let (x, y) = self.layers.column_xy(self.cols, l as usize);
+            let (x, y) = (x as i64, y as i64);
+            let edge = NEIGHBOURS.iter().any(|&(dx, dy)| !own[raster.idx(x + dx, y + dy)]);
+            if edge {
+                heap.push(Reverse((0u32, raster.idx(x, y) as u32)));
+            }
         }
         let limit = STRAIGHT * self.radius as u32;
         while let Some(Reverse((d, i))) = heap.pop() {
@@ -205,12 +213,8 @@ impl Ctx<'_> {
     /// True unless both planes are well determined and differ in tilt (a ramp meeting a
     /// floor is two surfaces, not one).
     fn same_tilt(&self, a: &Grown, b: &Grown) -> bool {
-        const WELL_FITTED: f64 = 50.0;
         const MAX_GRADIENT_DIFFERENCE: f64 = 0.02; // about 1.1°
-        if a.fit.count() < WELL_FITTED || b.fit.count() < WELL_FITTED {
-            return true;
-        }
-        (a.fit.plane().gradient - b.fit.plane().gradient).length() <= MAX_GRADIENT_DIFFERENCE
+        (bridge_plane(a).gradient - bridge_plane(b).gradient).length() <= MAX_GRADIENT_DIFFERENCE
     }
 
     /// The region's footprint: its own columns plus the holes a closing fills.
@@ -291,6 +295,18 @@ impl Ctx<'_> {
 
 const NEIGHBOURS: [(i64, i64); 8] =
     [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)];
+
+/// The plane a region is continued with over a gap: its fit when it has enough points to
+/// fix a tilt, else level at its mean height (a few points' tilt, extrapolated a metre,
+/// could reach any other surface).
+fn bridge_plane(g: &Grown) -> HeightPlane {
+    const WELL_FITTED: f64 = 50.0;
+    if g.fit.count() >= WELL_FITTED {
+        g.fit.plane()
+    } else {
+        HeightPlane::level(g.fit.mean())
+    }
+}
 
 /// A union-find over region ids.
 pub(crate) struct Union {

@@ -36,9 +36,9 @@ use crate::PointCloud;
 pub struct EnvironmentBuilder {
     /// Voxel side for downsampling Q (m). Default 0.05.
     pub voxel_size: f64,
-    /// Neighbourhood radius for normals, in voxels; sparse spots widen it up to 8×.
-    /// Default 2 (10 cm at the default voxel).
-    pub normal_radius_voxels: u32,
+    /// Neighbourhood radius for normals (m); sparse spots widen it up to 4×. Default
+    /// 0.075 (the 3 × 3 voxel columns around a point at the default voxel).
+    pub normal_radius: f64,
     /// A point is a walk-surface candidate when its normal is within this angle of
     /// vertical (degrees). Default 15° (ramps up to about 1:4 with scanner noise).
     pub max_slope_deg: f64,
@@ -71,7 +71,7 @@ impl Default for EnvironmentBuilder {
     fn default() -> Self {
         Self {
             voxel_size: 0.05,
-            normal_radius_voxels: 2,
+            normal_radius: 0.075,
             max_slope_deg: 15.0,
             step_tolerance: 0.03,
             plane_tolerance: 0.04,
@@ -136,11 +136,11 @@ impl EnvironmentBuilder {
                 reason: "must be between 0 and 90 degrees",
             });
         }
-        if self.normal_radius_voxels == 0 {
+        if !(self.normal_radius >= self.voxel_size) || !self.normal_radius.is_finite() {
             return Err(Error::InvalidParameter {
-                name: "normal_radius_voxels",
-                value: 0.0,
-                reason: "must be at least 1",
+                name: "normal_radius",
+                value: self.normal_radius,
+                reason: "must be finite and at least voxel_size",
             });
         }
         if self.foot_height >= self.head_height {
@@ -193,8 +193,8 @@ impl EnvironmentBuilder {
         clock.lap(&mut stats, "voxel");
 
         progress("normals");
-        let r = self.normal_radius_voxels as u64;
-        let normals = normals::estimate(&q, &columns, grid.size, r, r * 8).normals;
+        let r = self.normal_radius;
+        let normals = normals::estimate(&q, &columns, grid.size, r, r * 4.0).normals;
         clock.lap(&mut stats, "normals");
 
         progress("regions");
@@ -318,8 +318,8 @@ impl EnvironmentBuilder {
         let obstacles = obstacles::classify(
             &q,
             &region_of,
+            &columns,
             &surface,
-            &grid,
             self.foot_height,
             self.head_height,
         );

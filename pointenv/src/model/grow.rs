@@ -186,31 +186,48 @@ fn layer_point(q: &[DVec3], cols: &Columns, grid: &VoxelGrid, layers: &Layers, l
     DVec3::new(c.x, c.y, layers.layers[l].z)
 }
 
-/// The lowest surface layer in each coarse cell of the plan, to ask "is there anything to
-/// stand on far below?" where the scan is too sparse to have it in the same column.
+/// The surface heights found in each coarse cell of the plan, to ask "is there anything to
+/// stand on far below?" or "is there a floor just above?" where the scan is too sparse to
+/// have the answer in the same column.
 pub(crate) struct CoarseHeights {
     factor: u64,
-    lowest: rustc_hash::FxHashMap<(u64, u64), f64>,
+    /// Distinct heights (to 2 cm) per cell, ascending.
+    heights: rustc_hash::FxHashMap<(u64, u64), Vec<f32>>,
 }
 
 impl CoarseHeights {
     /// Cells of `factor × factor` columns.
     pub fn build(cols: &Columns, layers: &Layers, factor: u64) -> Self {
         let factor = factor.max(1);
-        let mut lowest: rustc_hash::FxHashMap<(u64, u64), f64> = Default::default();
+        let mut heights: rustc_hash::FxHashMap<(u64, u64), Vec<f32>> = Default::default();
         for l in 0..layers.layers.len() {
             let (ix, iy) = layers.column_xy(cols, l);
-            let z = layers.layers[l].z;
-            let e = lowest.entry((ix / factor, iy / factor)).or_insert(z);
-            *e = e.min(z);
+            heights.entry((ix / factor, iy / factor)).or_default().push(layers.layers[l].z as f32);
         }
-        Self { factor, lowest }
+        for v in heights.values_mut() {
+            v.sort_by(f32::total_cmp);
+            v.dedup_by(|a, b| (*a - *b).abs() < 0.02);
+        }
+        Self { factor, heights }
+    }
+
+    fn cell(&self, ix: u64, iy: u64) -> &[f32] {
+        self.heights.get(&(ix / self.factor, iy / self.factor)).map_or(&[], Vec::as_slice)
     }
 
     fn lowest(&self, ix: u64, iy: u64) -> Option<f64> {
-        self.lowest.get(&(ix / self.factor, iy / self.factor)).copied()
+        self.cell(ix, iy).first().map(|&z| f64::from(z))
+    }
+
+    /// True when the cell has a surface between `lo` and `hi`.
+    fn any_between(&self, ix: u64, iy: u64, lo: f64, hi: f64) -> bool {
+        self.cell(ix, iy).iter().any(|&z| f64::from(z) > lo && f64::from(z) < hi)
     }
 }
+
+/// Thinnest and thickest floor slab (m) between a ceiling and the floor above it.
+const SLAB_MIN: f64 = 0.08;
+const SLAB_MAX: f64 = 0.6;
 
 /// Whether a grown region is a ceiling rather than a walk surface.
 ///
@@ -228,16 +245,49 @@ pub(crate) fn is_ceiling(
 ) -> bool {
     const NEAR: f64 = 0.05;
     const FAR: f64 = 0.4;
+    let n = region.layers.len();
+    // The cheap tests first: a ceiling has something to stand on far below it...
+    let over_floor = region
+        .layers
+        .iter()
+        .filter(|&&l| {
+            let (ix, iy) = layers.column_xy(cols, l as usize);
+            let z = layers.layers[l as usize].z;
+            floors.lowest(ix, iy).is_some_and(|low| low < z - min_headroom)
+        })
+        .count();
+    if over_floor * 10 < n * 3 {
+        return false;
+    }
+    // ... and is the underside of a floor slab (another surface a slab's thickness above,
+    // over most of it: walls run through storeys, so its edges alone cannot tell) ...
+    let under_slab = region
+        .layers
+        .iter()
+        .filter(|&&l| {
+            let (ix, iy) = layers.column_xy(cols, l as usize);
+            let z = layers.layers[l as usize].z;
+            floors.any_between(ix, iy, z + SLAB_MIN, z + SLAB_MAX)
+        })
+        .count();
+    if under_slab * 2 >= n {
+        return true;
+    }
+    // ... or has walls hanging down from its edges rather than rising from them.
     let mut seen = rustc_hash::FxHashSet::default();
-    let (mut above, mut below, mut over_floor) = (0u32, 0u32, 0usize);
+    let (mut above, mut below) = (0u32, 0u32);
     for &l in &region.layers {
         let l = l as usize;
         let z = layers.layers[l].z;
-        let j = layers.layers[l].col as usize;
-        let _ = j;
         let (ix, iy) = layers.column_xy(cols, l);
-        if floors.lowest(ix, iy).is_some_and(|low| low < z - min_headroom) {
-            over_floor += 1;
+        // Inside the surface (a surface at this height all around) there is no edge.
+        let inside = RING1.iter().all(|&(dx, dy)| {
+            column(cols, ix as i64 + dx, iy as i64 + dy).is_some_and(|j| {
+                layers.of_column(j).any(|m| (layers.layers[m].z - z).abs() <= NEAR)
+            })
+        });
+        if inside {
+            continue;
         }
         for (dx, dy) in RING1.iter().chain(&[(0, 0)]) {
             let (x, y) = (ix as i64 + dx, iy as i64 + dy);
@@ -263,8 +313,7 @@ pub(crate) fn is_ceiling(
             }
         }
     }
-    let hangs = below >= 8 && below > 2 * above;
-    hangs && over_floor * 10 >= region.layers.len() * 3
+    below >= 8 && below > 2 * above
 }
 
 /// Hand the edge layers that a region took from a neighbouring surface back to it.
@@ -278,7 +327,7 @@ pub(crate) fn refine(
     cols: &Columns,
     grid: &VoxelGrid,
     layers: &Layers,
-    regions: &mut Vec<Grown>,
+    regions: &mut [Grown],
     owner: &mut [u32],
     p: &GrowParams,
     q: &[DVec3],

@@ -16,57 +16,45 @@ pub(crate) struct NormalField {
 }
 
 /// Estimate normals for the key-sorted cloud `q` (voxel `size`), with neighbourhoods of
-/// `radius_voxels` voxels first, widened up to `max_radius_voxels` for sparse spots.
+/// `radius` metres first, doubled up to `max_radius` for sparse spots.
 /// Normals point up (`z ≥ 0`); a vertical normal's sign is made deterministic (`x ≥ 0`,
 /// then `y ≥ 0`).
 pub(crate) fn estimate(
     q: &[DVec3],
     cols: &Columns,
     size: f64,
-    radius_voxels: u64,
-    max_radius_voxels: u64,
+    radius: f64,
+    max_radius: f64,
 ) -> NormalField {
     let normals = cols
         .ranges
         .par_iter()
         .flat_map_iter(|&(ck, s, e)| {
             let (ix, iy) = unpack_column(ck);
-            let near = Neighbourhood::gather(cols, ix, iy, radius_voxels);
+            // Neighbourhoods by radius, gathered once per column and only when needed.
+            let mut near: Vec<Neighbourhood> = Vec::new();
             (s as usize..e as usize).map(move |i| {
                 let p = q[i];
-                let r = radius_voxels as f64 * size;
-                match near.fit(q, p, r) {
-                    Some(n) => n,
-                    None => wider_fit(q, cols, ix, iy, p, size, radius_voxels, max_radius_voxels),
+                let mut r = radius;
+                let mut k = 0;
+                while r <= max_radius * 1.000001 {
+                    if near.len() <= k {
+                        let reach = (r / size - 0.5).ceil().max(1.0) as u64;
+                        near.push(Neighbourhood::gather(cols, ix, iy, reach));
+                    }
+                    if let Some(n) = near[k].fit(q, p, r) {
+                        return n;
+                    }
+                    r *= 2.0;
+                    k += 1;
                 }
+                // An isolated point: no surface to speak of. Up is the least harmful guess,
+                // and such a point has too few neighbours to join a walk region anyway.
+                DVec3::Z
             })
         })
         .collect();
     NormalField { normals }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn wider_fit(
-    q: &[DVec3],
-    cols: &Columns,
-    ix: u64,
-    iy: u64,
-    p: DVec3,
-    size: f64,
-    radius_voxels: u64,
-    max_radius_voxels: u64,
-) -> DVec3 {
-    let mut rv = radius_voxels.max(1) * 2;
-    while rv <= max_radius_voxels {
-        let near = Neighbourhood::gather(cols, ix, iy, rv);
-        if let Some(n) = near.fit(q, p, rv as f64 * size) {
-            return n;
-        }
-        rv *= 2;
-    }
-    // An isolated point: no surface to speak of. Up is the least harmful guess, and such a
-    // point has too few neighbours to join a walk region anyway.
-    DVec3::Z
 }
 
 /// The runs of the columns around one column.

@@ -10,39 +10,43 @@ use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use rustc_hash::FxHashMap;
 
-use super::surface::SurfaceIndex;
-use super::voxel::VoxelGrid;
+use super::surface::{ColumnSurface, SurfaceIndex};
+use super::voxel::{unpack_column, Columns};
 
 /// Find the obstacle points of `q`: those between `foot` and `head` above the highest walk
 /// surface under them that is not their own region.
 pub(crate) fn classify(
     q: &[DVec3],
     region: &[u32],
+    columns: &Columns,
     surface: &SurfaceIndex,
-    grid: &VoxelGrid,
     foot: f64,
     head: f64,
 ) -> Vec<u32> {
-    (0..q.len() as u32)
-        .into_par_iter()
-        .filter(|&i| {
-            let p = q[i as usize];
-            let own = region[i as usize];
-            let Some((ix, iy)) = grid.column_of(p.x, p.y) else { return false };
-            let mut best: Option<f64> = None;
+    // Q is sorted by column: gather the surfaces around a column once for all its points.
+    columns
+        .ranges
+        .par_iter()
+        .flat_map_iter(|&(ck, s, e)| {
+            let (ix, iy) = unpack_column(ck);
+            let mut around: Vec<ColumnSurface> = Vec::new();
             for x in ix.saturating_sub(1)..=ix + 1 {
                 for y in iy.saturating_sub(1)..=iy + 1 {
-                    for s in surface.at_column(x, y) {
-                        let z = f64::from(s.z);
-                        if s.region != own && z < p.z && best.is_none_or(|b| z > b) {
-                            best = Some(z);
-                        }
-                    }
+                    around.extend_from_slice(surface.at_column(x, y));
                 }
             }
-            best.is_some_and(|z| {
-                let h = p.z - z;
-                h >= foot && h <= head
+            (s..e).filter(move |&i| {
+                let p = q[i as usize];
+                let own = region[i as usize];
+                let best = around
+                    .iter()
+                    .filter(|s| s.region != own && f64::from(s.z) < p.z)
+                    .map(|s| f64::from(s.z))
+                    .fold(None, |b: Option<f64>, z| Some(b.map_or(z, |b| b.max(z))));
+                best.is_some_and(|z| {
+                    let h = p.z - z;
+                    h >= foot && h <= head
+                })
             })
         })
         .collect()

@@ -47,9 +47,4 @@ impl SurfaceIndex {
             None => &[],
         }
     }
-
-    /// Number of (column, surface) entries.
-    pub fn len(&self) -> usize {
-        self.entries.len()
-    }
 }
