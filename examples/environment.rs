@@ -4,7 +4,7 @@
 //! ```sh
 //! cargo run --release --example environment
 //! ```
-//! writes `out/plan_real_scan.png` and `out/plan_synthetic_office.png`.
+//! writes `out/plan_real_scan.png` and one `out/plan_synthetic_office_<floor>.png` a storey.
 
 use std::path::Path;
 
@@ -33,8 +33,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let entrance = truth.places["entrance"];
     let s = model.support(glam::DVec2::new(entrance[0], entrance[1]), entrance[2], 0.1);
     println!("  the entrance stands on {s:?}");
-    Plan::of_model(&model, 0.04)?.write_png(Path::new("out/plan_synthetic_office.png"))?;
-    println!("wrote out/plan_real_scan.png and out/plan_synthetic_office.png");
+    // One picture a storey: each shows the surfaces from its floor up to the next floor.
+    for (k, floor) in truth.floors.iter().enumerate() {
+        let next = truth.floors.get(k + 1).map_or(f64::INFINITY, |f| f.z - 0.05);
+        let path = format!("out/plan_synthetic_office_{}.png", floor.name);
+        Plan::of_level(&model, 0.04, floor.z - 0.05, next)?.write_png(Path::new(&path))?;
+        println!("wrote {path}");
+    }
+    println!("wrote out/plan_real_scan.png");
     Ok(())
 }
 

@@ -46,6 +46,20 @@ const MAX_SIDE: usize = 8192;
 impl Plan {
     /// A white picture of the model's walk surfaces and obstacles, with a margin of 0.5 m.
     pub fn of_model(model: &EnvironmentModel, pixel: f64) -> Result<Self, PlanError> {
+        Self::of_level(model, pixel, f64::NEG_INFINITY, f64::INFINITY)
+    }
+
+    /// The plan of one level: the walk surfaces whose height is in `z_lo..z_hi`, and the
+    /// points from `z_lo` up to head height above `z_hi`. The window is the whole model's,
+    /// so the pictures of several storeys line up.
+    pub fn of_level(
+        model: &EnvironmentModel,
+        pixel: f64,
+        z_lo: f64,
+        z_hi: f64,
+    ) -> Result<Self, PlanError> {
+        let top = z_hi + model.params().head_height;
+        let in_level = |z: f64| z >= z_lo && z < top;
         let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
         for p in model.q() {
             lo = lo.min(p.truncate());
@@ -62,17 +76,17 @@ impl Plan {
         let mut plan =
             Self { origin: lo, pixel, width, height, rgb: vec![255; width * height * 3] };
         // Everything scanned, faint; then walk surfaces by region; obstacles on top.
-        for p in model.q() {
+        for p in model.q().iter().filter(|p| in_level(p.z)) {
             plan.dot(p.truncate(), [225, 225, 225]);
         }
-        for r in model.regions() {
+        for r in model.regions().iter().filter(|r| r.height_m >= z_lo && r.height_m < z_hi) {
             let colour = region_colour(r.id);
             for c in model.region_footprint(r.id) {
                 plan.fill_square(c, model.voxel_size(), colour);
             }
         }
         for (p, class) in model.q().iter().zip(model.classes()) {
-            if *class == PointClass::Obstacle {
+            if *class == PointClass::Obstacle && in_level(p.z) {
                 plan.dot(p.truncate(), [40, 30, 30]);
             }
         }

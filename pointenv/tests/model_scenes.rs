@@ -169,3 +169,66 @@ fn bad_inputs_are_typed_errors() {
     let m = b.build(&PointCloud::from_positions(with_nan)).expect("model");
     assert_eq!(m.stats().dropped_points, 1);
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+    use std::sync::OnceLock;
+
+    /// A room with a stair beside it: levels, treads and walls, built once.
+    fn model() -> &'static pointenv::EnvironmentModel {
+        static MODEL: OnceLock<pointenv::EnvironmentModel> = OnceLock::new();
+        MODEL.get_or_init(|| {
+            let mut pts = room();
+            for k in 0..5 {
+                let x0 = 6.2 + k as f64 * 0.28;
+                let z = (k + 1) as f64 * 0.17;
+                pts.extend(patch(x0 + 0.01, x0 + 0.27, 0.5, 1.5, 0.02, |_, _| z));
+            }
+            build(pts)
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+        /// Every region a cylinder query returns has exactly that many of its points inside,
+        /// with their centroid inside too; regions not returned have none inside.
+        #[test]
+        fn cylinder_hits_are_exact(
+            x in -0.5f64..8.0, y in -0.5f64..4.5, z in -0.3f64..1.2,
+            r in 0.02f64..1.0, h in 0.01f64..0.5,
+        ) {
+            let m = model();
+            let cyl = Cylinder::around(DVec3::new(x, y, z), r, h);
+            let hits = m.regions_in_cylinder(&cyl);
+            for region in m.regions() {
+                let inside: Vec<DVec3> = region
+                    .points
+                    .iter()
+                    .map(|&i| m.q()[i as usize])
+                    .filter(|p| cyl.contains(*p))
+                    .collect();
+                match hits.iter().find(|h| h.region == region.id) {
+                    Some(hit) => {
+                        prop_assert_eq!(hit.count, inside.len());
+                        let c = inside.iter().fold(DVec3::ZERO, |a, p| a + *p) / inside.len() as f64;
+                        prop_assert!((hit.centroid - c).length() < 1e-9);
+                    }
+                    None => prop_assert!(inside.is_empty()),
+                }
+            }
+            prop_assert!(hits.windows(2).all(|w| w[0].count >= w[1].count));
+        }
+
+        /// A support found is within the tolerance asked and on the region it names.
+        #[test]
+        fn support_is_within_tolerance(x in -0.5f64..8.0, y in -0.5f64..4.5, z in -0.3f64..1.2, dz in 0.0f64..0.3) {
+            let m = model();
+            if let Some(s) = m.support(glam::DVec2::new(x, y), z, dz) {
+                prop_assert!((s.z - z).abs() <= dz + 0.02);
+                prop_assert!((s.region as usize) < m.regions().len());
+            }
+        }
+    }
+}

@@ -215,10 +215,15 @@ impl EnvironmentBuilder {
         }
         let owner = owner; // final: a region emptied by refining keeps its id, with no layer
         let coarse = CoarseHeights::build(&columns, &layers, (0.5 / grid.size).ceil() as u64);
+        // For telling drops while bridging: a slab's underside seen through a blind spot
+        // is no drop. (The full ceiling test runs on the merged regions.)
         let walkable: Vec<bool> = grown
             .par_iter()
             .map(|g| {
-                !grow::is_ceiling(&q, &columns, &layers, &candidate, g, &coarse, CEILING_HEADROOM)
+                !matches!(
+                    grow::slab_test(&columns, &layers, g, &coarse, CEILING_HEADROOM),
+                    grow::SlabTest::SlabUnderside
+                )
             })
             .collect();
         clock.lap(&mut stats, "regions");

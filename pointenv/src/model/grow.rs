@@ -225,6 +225,47 @@ impl CoarseHeights {
     }
 }
 
+/// The cheap part of telling a ceiling.
+pub(crate) enum SlabTest {
+    /// Nothing to stand on far below most of it: not a ceiling.
+    NothingBelow,
+    /// Above a floor and under another a slab's thickness above, over most of it.
+    SlabUnderside,
+    /// Above a floor, but no slab over it: its edges must tell.
+    Undecided,
+}
+
+/// A ceiling has something to stand on far below it; the underside of a floor slab also has
+/// another surface a slab's thickness above, over most of it (walls run through storeys, so
+/// its edges alone cannot tell).
+pub(crate) fn slab_test(
+    cols: &Columns,
+    layers: &Layers,
+    region: &Grown,
+    floors: &CoarseHeights,
+    min_headroom: f64,
+) -> SlabTest {
+    let n = region.layers.len();
+    let (mut over_floor, mut under_slab) = (0usize, 0usize);
+    for &l in &region.layers {
+        let (ix, iy) = layers.column_xy(cols, l as usize);
+        let z = layers.layers[l as usize].z;
+        if floors.lowest(ix, iy).is_some_and(|low| low < z - min_headroom) {
+            over_floor += 1;
+            if floors.any_between(ix, iy, z + SLAB_MIN, z + SLAB_MAX) {
+                under_slab += 1;
+            }
+        }
+    }
+    if over_floor * 10 < n * 3 {
+        SlabTest::NothingBelow
+    } else if under_slab * 2 >= n {
+        SlabTest::SlabUnderside
+    } else {
+        SlabTest::Undecided
+    }
+}
+
 /// Thinnest and thickest floor slab (m) between a ceiling and the floor above it.
 const SLAB_MIN: f64 = 0.08;
 const SLAB_MAX: f64 = 0.6;
@@ -245,33 +286,10 @@ pub(crate) fn is_ceiling(
 ) -> bool {
     const NEAR: f64 = 0.05;
     const FAR: f64 = 0.4;
-    let n = region.layers.len();
-    // The cheap tests first: a ceiling has something to stand on far below it...
-    let over_floor = region
-        .layers
-        .iter()
-        .filter(|&&l| {
-            let (ix, iy) = layers.column_xy(cols, l as usize);
-            let z = layers.layers[l as usize].z;
-            floors.lowest(ix, iy).is_some_and(|low| low < z - min_headroom)
-        })
-        .count();
-    if over_floor * 10 < n * 3 {
-        return false;
-    }
-    // ... and is the underside of a floor slab (another surface a slab's thickness above,
-    // over most of it: walls run through storeys, so its edges alone cannot tell) ...
-    let under_slab = region
-        .layers
-        .iter()
-        .filter(|&&l| {
-            let (ix, iy) = layers.column_xy(cols, l as usize);
-            let z = layers.layers[l as usize].z;
-            floors.any_between(ix, iy, z + SLAB_MIN, z + SLAB_MAX)
-        })
-        .count();
-    if under_slab * 2 >= n {
-        return true;
+    match slab_test(cols, layers, region, floors, min_headroom) {
+        SlabTest::NothingBelow => return false,
+        SlabTest::SlabUnderside => return true,
+        SlabTest::Undecided => {}
     }
     // ... or has walls hanging down from its edges rather than rising from them.
     let mut seen = rustc_hash::FxHashSet::default();

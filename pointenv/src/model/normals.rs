@@ -57,9 +57,11 @@ pub(crate) fn estimate(
     NormalField { normals }
 }
 
-/// The runs of the columns around one column.
+/// The runs of the columns around one column, each with a cursor at the lowest point that
+/// can still be a neighbour. The points of a column are visited bottom up, so the cursors
+/// only move up: no search per point.
 struct Neighbourhood {
-    runs: Vec<std::ops::Range<usize>>,
+    runs: Vec<(usize, usize)>,
 }
 
 impl Neighbourhood {
@@ -69,7 +71,7 @@ impl Neighbourhood {
             for y in iy.saturating_sub(r)..=iy + r {
                 let run = cols.run(x, y);
                 if !run.is_empty() {
-                    runs.push(run);
+                    runs.push((run.start, run.end));
                 }
             }
         }
@@ -77,8 +79,8 @@ impl Neighbourhood {
     }
 
     /// PCA normal of the points within `r` of `p`, or `None` when they are too few or lie
-    /// nearly on a line.
-    fn fit(&self, q: &[DVec3], p: DVec3, r: f64) -> Option<DVec3> {
+    /// nearly on a line. Calls must come in ascending `p.z`.
+    fn fit(&mut self, q: &[DVec3], p: DVec3, r: f64) -> Option<DVec3> {
         let r2 = r * r;
         let mut n = 0u32;
         let mut sum = DVec3::ZERO;
@@ -88,11 +90,11 @@ impl Neighbourhood {
         let mut syy = 0.0;
         let mut syz = 0.0;
         let mut szz = 0.0;
-        for run in &self.runs {
-            let col = &q[run.clone()];
-            // Columns are sorted by height: skip to the window [z - r, z + r].
-            let first = col.partition_point(|c| c.z < p.z - r);
-            for c in &col[first..] {
+        for (lo, end) in &mut self.runs {
+            while *lo < *end && q[*lo].z < p.z - r {
+                *lo += 1;
+            }
+            for c in &q[*lo..*end] {
                 if c.z > p.z + r {
                     break;
                 }
@@ -122,12 +124,11 @@ impl Neighbourhood {
             syz / k - m.y * m.z,
             szz / k - m.z * m.z,
         ];
-        let (normal, [lo, mid, hi]) = smallest_eigenvector(cov);
+        let (normal, [_, mid, hi]) = smallest_eigenvector(cov);
         // A neighbourhood spread along a line (one scan ring) fixes no plane.
         if mid < 0.05 * hi || !(hi > 0.0) {
             return None;
         }
-        let _ = lo;
         Some(orient(normal))
     }
 }

@@ -15,6 +15,10 @@ use super::voxel::{unpack_column, Columns};
 
 /// Find the obstacle points of `q`: those between `foot` and `head` above the highest walk
 /// surface under them that is not their own region.
+/// How far (in columns) to look for the surface under a point when the columns around it
+/// have none.
+const WIDE_REACH: u64 = 5;
+
 pub(crate) fn classify(
     q: &[DVec3],
     region: &[u32],
@@ -29,10 +33,17 @@ pub(crate) fn classify(
         .par_iter()
         .flat_map_iter(|&(ck, s, e)| {
             let (ix, iy) = unpack_column(ck);
+            // The columns around first; where a sparse scan left the floor by a wall
+            // unseen, look a little further for the surface the wall stands on.
             let mut around: Vec<ColumnSurface> = Vec::new();
-            for x in ix.saturating_sub(1)..=ix + 1 {
-                for y in iy.saturating_sub(1)..=iy + 1 {
-                    around.extend_from_slice(surface.at_column(x, y));
+            for reach in [1, WIDE_REACH] {
+                for x in ix.saturating_sub(reach)..=ix + reach {
+                    for y in iy.saturating_sub(reach)..=iy + reach {
+                        around.extend_from_slice(surface.at_column(x, y));
+                    }
+                }
+                if !around.is_empty() {
+                    break;
                 }
             }
             (s..e).filter(move |&i| {

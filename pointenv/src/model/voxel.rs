@@ -46,7 +46,9 @@ impl VoxelGrid {
     /// Integer voxel coordinates of a point inside the grid.
     #[inline]
     pub fn index(&self, p: DVec3) -> [u64; 3] {
-        let r = ((p - self.origin) / self.size).floor();
+        // Inside the grid the offsets are positive, where truncation is floor (and much
+        // cheaper than a call to `floor` on baseline x86-64).
+        let r = (p - self.origin) / self.size;
         [r.x as u64, r.y as u64, r.z as u64]
     }
 
@@ -100,9 +102,7 @@ pub(crate) fn unpack_column(c: u64) -> (u64, u64) {
 /// Downsample `points` (all finite, all inside `grid`) to one centroid per voxel, in key
 /// order. Returns the points and their keys.
 pub(crate) fn downsample(points: &[DVec3], grid: &VoxelGrid) -> (Vec<DVec3>, Vec<u64>) {
-    let mut keyed: Vec<(u64, u32)> =
-        points.par_iter().enumerate().map(|(i, p)| (grid.key(*p), i as u32)).collect();
-    keyed.par_sort_unstable_by_key(|&(k, _)| k);
+    let keyed = sorted_by_voxel(points, grid);
 
     // Split the sorted keys into chunks on run boundaries and average each chunk in parallel.
     let chunk_starts = run_aligned_chunks(&keyed, rayon::current_num_threads() * 8);
@@ -136,6 +136,44 @@ pub(crate) fn downsample(points: &[DVec3], grid: &VoxelGrid) -> (Vec<DVec3>, Vec
         keys.extend(k);
     }
     (q, keys)
+}
+
+/// `(voxel key, point index)` pairs sorted by key.
+///
+/// When the cloud's voxel extent and point count fit in 64 bits together (any building-sized
+/// scan), each pair is packed into one `u64` (a dense voxel number above the index) and
+/// sorted as plain integers: about twice as fast as sorting pairs.
+fn sorted_by_voxel(points: &[DVec3], grid: &VoxelGrid) -> Vec<(u64, u32)> {
+    let extent = points
+        .par_iter()
+        .map(|p| grid.index(*p))
+        .reduce(|| [0u64; 3], |a, b| [a[0].max(b[0]), a[1].max(b[1]), a[2].max(b[2])]);
+    let dims = extent.map(|e| e + 1);
+    let bits = |v: u64| u64::BITS - v.leading_zeros();
+    let index_bits = bits(points.len() as u64);
+    let voxel_bits = bits(dims[0]) + bits(dims[1]) + bits(dims[2]);
+    if voxel_bits + index_bits > 64 {
+        let mut keyed: Vec<(u64, u32)> =
+            points.par_iter().enumerate().map(|(i, p)| (grid.key(*p), i as u32)).collect();
+        keyed.par_sort_unstable_by_key(|&(k, _)| k);
+        return keyed;
+    }
+    let dense = |p: &DVec3| {
+        let [x, y, z] = grid.index(*p);
+        (x * dims[1] + y) * dims[2] + z
+    };
+    let mut packed: Vec<u64> =
+        points.par_iter().enumerate().map(|(i, p)| (dense(p) << index_bits) | i as u64).collect();
+    packed.par_sort_unstable();
+    let mask = (1u64 << index_bits) - 1;
+    packed
+        .par_iter()
+        .map(|&v| {
+            let d = v >> index_bits;
+            let (xy, z) = (d / dims[2], d % dims[2]);
+            (pack(xy / dims[1], xy % dims[1], z), (v & mask) as u32)
+        })
+        .collect()
 }
 
 /// Chunk boundaries (first index of each chunk, then `len`) that never split a run of equal
