@@ -19,19 +19,21 @@ fn synthetic_office_matches_its_truth() {
             m.regions().iter().find(|r| (r.height_m - floor.z).abs() < 0.01 && r.area_m2 > 100.0);
         assert!(found.is_some(), "floor `{}` at {} m not found", floor.name, floor.z);
     }
-    // Treads found are each their own region, their height within 1 cm of the truth.
-    // KNOWN GAP: not every tread is found yet (see the issue note); at least 60 % must be.
-    let mut found = 0;
+    // Every tread is its own region, its height within 1 cm of the truth.
+    let mut regions = Vec::new();
     for (k, tread) in truth.stair.treads.iter().enumerate() {
         let c = [(tread.min[0] + tread.max[0]) / 2.0, (tread.min[1] + tread.max[1]) / 2.0];
-        let Some(s) = m.support(glam::DVec2::new(c[0], c[1]), tread.z, 0.05) else { continue };
+        let s = m
+            .support(glam::DVec2::new(c[0], c[1]), tread.z, 0.05)
+            .unwrap_or_else(|| panic!("tread {k} at {} m has no walk surface", tread.z));
         assert!((s.z - tread.z).abs() < 0.01, "tread {k}: {} vs {}", s.z, tread.z);
         let r = m.region(s.region).expect("region");
         assert!(r.area_m2 < 1.5, "tread {k} merged into a larger region ({} m²)", r.area_m2);
-        found += 1;
+        assert!((r.height_m - tread.z).abs() < 0.01, "tread {k} region at {}", r.height_m);
+        regions.push(s.region);
     }
-    let n = truth.stair.treads.len();
-    assert!(found * 10 >= n * 6, "only {found} of {n} treads found");
+    regions.dedup();
+    assert_eq!(regions.len(), truth.stair.treads.len(), "two treads share a region");
     // Ramps found with their slope within 1°.
     for ramp in &truth.ramps {
         let runs: Vec<_> = m

@@ -13,7 +13,9 @@ fuzz_target!(|data: &[u8]| {
     if let (true, Ok(f), Ok(g)) = (binary, &fast, &generic) {
         assert_eq!(f.points_read, g.points_read);
         assert_eq!(f.points_dropped, g.points_dropped);
-        let bits = |v: &[glam::DVec3]| v.iter().map(|p| p.to_array().map(f64::to_bits)).collect::<Vec<_>>();
+        let bits = |v: &[glam::DVec3]| {
+            v.iter().map(|p| p.to_array().map(f64::to_bits)).collect::<Vec<_>>()
+        };
         assert_eq!(bits(&f.cloud.positions), bits(&g.cloud.positions));
         assert_eq!(f.cloud.colors, g.cloud.colors);
     }

@@ -36,12 +36,37 @@ fn min_record_bits(prototype: &[Record]) -> u64 {
         .sum()
 }
 
+/// Checks the signature and that the XML section fits in the file (the crate allocates
+/// the header's XML length, up to 50 MB, before reading it).
+fn check_header<R: Read + Seek>(src: &mut R, len: u64, path: &Path) -> crate::Result<()> {
+    let mut head = [0u8; 48];
+    src.read_exact(&mut head)
+        .map_err(|_| malformed(path, FORMAT, format!("a {len}-byte file is too short for E57")))?;
+    let word = |at: usize| head.get(at..at + 8).and_then(|b| <[u8; 8]>::try_from(b).ok());
+    if head.get(..8) != Some(&b"ASTM-E57"[..]) {
+        return Err(malformed(path, FORMAT, "not an E57 file: no `ASTM-E57` signature"));
+    }
+    let offset = word(24).map_or(u64::MAX, u64::from_le_bytes);
+    let xml = word(32).map_or(u64::MAX, u64::from_le_bytes);
+    if offset.checked_add(xml).is_none_or(|end| end > len) {
+        return Err(malformed(
+            path,
+            FORMAT,
+            format!("header puts {xml} bytes of XML at byte {offset} of a {len}-byte file"),
+        ));
+    }
+    src.seek(std::io::SeekFrom::Start(0)).map_err(|e| super::limits::io_error(path, e))?;
+    Ok(())
+}
+
 /// Reads an E57 file.
 pub(crate) fn read<R: Read + Seek>(src: R, ctx: &mut Ctx<'_>) -> crate::Result<ReadResult> {
     let path = ctx.path;
     if ctx.len == 0 {
         return Err(malformed(path, FORMAT, "the file is empty"));
     }
+    let mut src = src;
+    check_header(&mut src, ctx.len, path)?;
     let mut reader =
         E57Reader::new(src).map_err(|e| malformed(path, FORMAT, format!("bad file: {e}")))?;
     let clouds = reader.pointclouds();

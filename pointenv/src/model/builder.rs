@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::bridge::{Ctx, Footprint, Union};
-use super::grow::{self, CoarseHeights, GrowParams, Grown, NONE};
+use super::grow::{self, CoarseHeights, GrowParams, Grown, SurfaceHeights, NONE};
 use super::layers::Layers;
 use super::obstacles::{self, ObstacleGrid};
 use super::plane::PlaneFit;
@@ -214,7 +214,10 @@ impl EnvironmentBuilder {
             grow::refine(&columns, &grid, &layers, &mut grown, &mut owner, &gp, &q);
         }
         let owner = owner; // final: a region emptied by refining keeps its id, with no layer
-        let coarse = CoarseHeights::build(&columns, &layers, (0.5 / grid.size).ceil() as u64);
+        let coarse = SurfaceHeights {
+            coarse: CoarseHeights::build(&columns, &layers, (0.5 / grid.size).ceil() as u64),
+            fine: CoarseHeights::build(&columns, &layers, 2),
+        };
         // For telling drops while bridging: a slab's underside seen through a blind spot
         // is no drop. (The full ceiling test runs on the merged regions.)
         let walkable: Vec<bool> = grown

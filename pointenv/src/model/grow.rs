@@ -225,6 +225,14 @@ impl CoarseHeights {
     }
 }
 
+/// Surface heights over the plan at two scales: coarse (half a metre) to find a floor far
+/// below a sparse scan's ceiling, fine (two columns) to find the floor a slab's thickness
+/// above a ceiling without mistaking the floor beside a stair's top tread for one.
+pub(crate) struct SurfaceHeights {
+    pub coarse: CoarseHeights,
+    pub fine: CoarseHeights,
+}
+
 /// The cheap part of telling a ceiling.
 pub(crate) enum SlabTest {
     /// Nothing to stand on far below most of it: not a ceiling.
@@ -242,9 +250,10 @@ pub(crate) fn slab_test(
     cols: &Columns,
     layers: &Layers,
     region: &Grown,
-    floors: &CoarseHeights,
+    heights: &SurfaceHeights,
     min_headroom: f64,
 ) -> SlabTest {
+    let (floors, near) = (&heights.coarse, &heights.fine);
     let n = region.layers.len();
     let (mut over_floor, mut under_slab) = (0usize, 0usize);
     for &l in &region.layers {
@@ -252,7 +261,7 @@ pub(crate) fn slab_test(
         let z = layers.layers[l as usize].z;
         if floors.lowest(ix, iy).is_some_and(|low| low < z - min_headroom) {
             over_floor += 1;
-            if floors.any_between(ix, iy, z + SLAB_MIN, z + SLAB_MAX) {
+            if near.any_between(ix, iy, z + SLAB_MIN, z + SLAB_MAX) {
                 under_slab += 1;
             }
         }
@@ -281,12 +290,15 @@ pub(crate) fn is_ceiling(
     layers: &Layers,
     candidate: &[bool],
     region: &Grown,
-    floors: &CoarseHeights,
+    heights: &SurfaceHeights,
     min_headroom: f64,
 ) -> bool {
     const NEAR: f64 = 0.05;
     const FAR: f64 = 0.4;
-    match slab_test(cols, layers, region, floors, min_headroom) {
+    // Hanging walls count only below the deepest riser, so that the riser under a stair's
+    // top tread does not make it a ceiling.
+    const DEEP: f64 = 0.25;
+    match slab_test(cols, layers, region, heights, min_headroom) {
         SlabTest::NothingBelow => return false,
         SlabTest::SlabUnderside => return true,
         SlabTest::Undecided => {}
@@ -325,7 +337,7 @@ pub(crate) fn is_ceiling(
                 }
                 if p.z > z + NEAR {
                     above += 1;
-                } else if p.z < z - NEAR {
+                } else if p.z < z - DEEP {
                     below += 1;
                 }
             }
