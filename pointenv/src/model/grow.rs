@@ -116,13 +116,21 @@ pub(crate) fn grow(
                     && (zm - plane.z_at(c.x, c.y)).abs() <= p.plane_tolerance
             };
             found.clear();
+            let mut occupied = 0;
             for (dx, dy) in RING1 {
                 let (x, y) = (ix + dx, iy + dy);
                 if let Some(j) = column(cols, x, y) {
                     found.extend(layers.of_column(j).filter(|&m| accepts(m, x, y)));
+                    let (_, s, e) = cols.ranges[j];
+                    let col = &q[s as usize..e as usize];
+                    let k = col.partition_point(|pt| pt.z < z - p.step_tolerance);
+                    occupied +=
+                        usize::from(col.get(k).is_some_and(|pt| pt.z <= z + p.step_tolerance));
                 }
             }
-            if found.len() < 3 && p.sparse_reach > 1 {
+            // A sparse spot (the columns around hold nothing at this height, as between the
+            // rings of a rotating lidar) may reach further; a dense edge (a wall, a drop) not.
+            if found.len() < 3 && occupied < 3 && p.sparse_reach > 1 {
                 // A sparse spot: look further, across free floor only.
                 'reach: for r in 2..=p.sparse_reach {
                     let before = found.len();

@@ -199,12 +199,37 @@ fn run_aligned_chunks(keyed: &[(u64, u32)], chunks: usize) -> Vec<usize> {
 
 /// Index of the vertical voxel columns of a key-sorted cloud: each column is one contiguous
 /// run of points, sorted by height.
+///
+/// Lookups go through a dense 2D array when the plan's bounding box is small enough (any
+/// building: one memory read, neighbours close in memory), else through a hash map (a
+/// georeferenced scan of a whole district).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Columns {
-    /// Column key → index into `ranges`.
-    map: FxHashMap<u64, u32>,
+    lookup: Lookup,
     /// Per column: packed `(ix, iy)` and the `start..end` run in the cloud.
     pub ranges: Vec<(u64, u32, u32)>,
+}
+
+/// Largest dense plan index, in cells (4 bytes each).
+const MAX_DENSE_CELLS: u64 = 64 << 20;
+
+#[derive(Debug, Clone)]
+enum Lookup {
+    /// Row-major over `x0.., y0..`, `nx × ny` cells; `u32::MAX` for an empty column.
+    Dense {
+        x0: u64,
+        y0: u64,
+        nx: u64,
+        ny: u64,
+        cells: Vec<u32>,
+    },
+    Hashed(FxHashMap<u64, u32>),
+}
+
+impl Default for Lookup {
+    fn default() -> Self {
+        Lookup::Hashed(FxHashMap::default())
+    }
 }
 
 impl Columns {
@@ -218,30 +243,56 @@ impl Columns {
                 _ => ranges.push((c, i as u32, i as u32 + 1)),
             }
         }
-        let mut map = FxHashMap::default();
-        map.reserve(ranges.len());
-        for (j, r) in ranges.iter().enumerate() {
-            map.insert(r.0, j as u32);
+        let (mut x0, mut y0, mut x1, mut y1) = (u64::MAX, u64::MAX, 0, 0);
+        for r in &ranges {
+            let (x, y) = unpack_column(r.0);
+            (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
         }
-        Self { map, ranges }
-    }
-
-    /// The run of points in column `(ix, iy)`, empty when the column holds none.
-    #[inline]
-    pub fn run(&self, ix: u64, iy: u64) -> std::ops::Range<usize> {
-        match self.map.get(&pack_column(ix, iy)) {
-            Some(&j) => {
-                let (_, s, e) = self.ranges[j as usize];
-                s as usize..e as usize
+        let (nx, ny) = (x1.saturating_sub(x0) + 1, y1.saturating_sub(y0) + 1);
+        let lookup = if !ranges.is_empty() && nx.saturating_mul(ny) <= MAX_DENSE_CELLS {
+            let mut cells = vec![u32::MAX; (nx * ny) as usize];
+            for (j, r) in ranges.iter().enumerate() {
+                let (x, y) = unpack_column(r.0);
+                cells[((x - x0) * ny + (y - y0)) as usize] = j as u32;
             }
-            None => 0..0,
-        }
+            Lookup::Dense { x0, y0, nx, ny, cells }
+        } else {
+            let mut map = FxHashMap::default();
+            map.reserve(ranges.len());
+            for (j, r) in ranges.iter().enumerate() {
+                map.insert(r.0, j as u32);
+            }
+            Lookup::Hashed(map)
+        };
+        Self { lookup, ranges }
     }
 
     /// Index into `ranges` of column `(ix, iy)`.
     #[inline]
     pub fn index_of(&self, ix: u64, iy: u64) -> Option<usize> {
-        self.map.get(&pack_column(ix, iy)).map(|&j| j as usize)
+        match &self.lookup {
+            Lookup::Dense { x0, y0, nx, ny, cells } => {
+                let (x, y) = (ix.wrapping_sub(*x0), iy.wrapping_sub(*y0));
+                if x >= *nx || y >= *ny {
+                    return None;
+                }
+                let j = cells[(x * ny + y) as usize];
+                (j != u32::MAX).then_some(j as usize)
+            }
+            Lookup::Hashed(map) => map.get(&pack_column(ix, iy)).map(|&j| j as usize),
+        }
+    }
+
+    /// The run of points in column `(ix, iy)`, empty when the column holds none.
+    #[inline]
+    pub fn run(&self, ix: u64, iy: u64) -> std::ops::Range<usize> {
+        match self.index_of(ix, iy) {
+            Some(j) => {
+                let (_, s, e) = self.ranges[j];
+                s as usize..e as usize
+            }
+            None => 0..0,
+        }
     }
 
     /// Number of non-empty columns.
