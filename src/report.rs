@@ -40,17 +40,24 @@ pub struct ModelSummary {
     pub walkable_area_m2: f64,
     /// Obstacle points.
     pub obstacle_points: usize,
-    /// Seconds per stage: `read`, then the model's stages.
+    /// Nodes of the route graph G_N, when it was built.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub graph_nodes: Option<usize>,
+    /// Edges of G_N, when it was built.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub graph_edges: Option<usize>,
+    /// Seconds per stage, in order: `read`, the model's stages, `graph`.
     pub seconds: serde_json::Map<String, serde_json::Value>,
 }
 
 impl ModelSummary {
-    /// Summarize a model built from a file of `points_read` records.
+    /// Summarize a model built from a file of `points_read` records; `seconds` are the
+    /// stages' times in order.
     pub fn new(
         model: &EnvironmentModel,
         points_read: u64,
         points_dropped: u64,
-        read_seconds: f64,
+        seconds: &[(String, f64)],
     ) -> Self {
         let regions = model
             .regions()
@@ -67,11 +74,7 @@ impl ModelSummary {
                     .map(|b| b.map(|v| round(v, 3))),
             })
             .collect();
-        let mut seconds = serde_json::Map::new();
-        seconds.insert("read".into(), read_seconds.into());
-        for (stage, s) in &model.stats().seconds {
-            seconds.insert(stage.clone(), (*s).into());
-        }
+        let seconds = seconds.iter().map(|(k, v)| (k.clone(), (*v).into())).collect();
         Self {
             points_read,
             points_dropped: points_dropped + model.stats().dropped_points as u64,
@@ -79,6 +82,8 @@ impl ModelSummary {
             regions,
             walkable_area_m2: round(model.walkable_area_m2(), 3),
             obstacle_points: model.obstacles().len(),
+            graph_nodes: None,
+            graph_edges: None,
             seconds,
         }
     }

@@ -1,2 +1,30 @@
-//! gait: see the crate description.
+#![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
+
+pub mod convert;
+pub mod curves;
+pub mod database;
+pub mod error;
+pub mod foothold;
+pub mod keyframes;
+mod kinematics;
+pub mod motion;
+pub mod posture;
+pub mod profile;
+pub mod source;
+pub mod spline;
+pub mod walker;
+
+pub use curves::SwingPath;
+pub use database::{KeyframeDatabase, Subject};
+pub use error::{Error, Result};
+pub use foothold::{Foothold, FootholdHit, FootholdProbe, MostPoints};
+pub use keyframes::KeyframeTrack;
+pub use posture::TargetPosture;
+pub use profile::{GaitProfile, FRAMES_PER_STEP};
+pub use source::{Channel, GaitSource, GaitTiming, Keyframe, Speed, CHANNEL_COUNT};
+pub use spline::{CubicSpline, EndCondition};
+pub use walker::{
+    FootholdSearch, Footprint, FootprintSummary, ProbeRule, Resample, StageTimings, SteerFrom,
+    Step, StepOutcome, StepRecord, StopReason, Walk, WalkOptions, WalkState, WalkSummary, Walker,
+};

@@ -1,4 +1,4 @@
-//! The `scanwalk` command line: synthetic buildings and environment models.
+//! The `scanwalk` command line: synthetic buildings, environment models and routes.
 //!
 //! Exit codes: 0 on success, 2 with a one-line error on stderr for bad input.
 
@@ -7,14 +7,20 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use glam::DVec3;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use scanwalk::dhm::{self, Body, Sex};
+use scanwalk::gait::{Speed, WalkOptions, Walker};
 use scanwalk::plan::region_colour;
 use scanwalk::pointenv::io::{
     self, ReadOptions, ScalarField, ScalarValues, Units, UpAxis, WriteOptions,
 };
 use scanwalk::pointenv::{synth, EnvironmentBuilder, EnvironmentModel, PointClass, PointCloud};
 use scanwalk::report::ModelSummary;
+use scanwalk::routegraph::{
+    self, plan_route, GraphParams, PlanOptions, Profile, RouteGraph, RouteSummary,
+};
 
 #[derive(Parser)]
 #[command(
@@ -45,19 +51,10 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Build the environment model (Q, walk surfaces W, obstacles) from a point cloud.
+    /// Build the environment model (Q, walk surfaces W, obstacles) and the route graph.
     Model {
-        /// The point cloud (.ply, .pcd, .las, .laz, .e57, .xyz, .txt, .csv).
-        cloud: PathBuf,
-        /// Voxel size of Q (m).
-        #[arg(long, default_value_t = EnvironmentBuilder::default().voxel_size)]
-        voxel: f64,
-        /// Units of the file's coordinates: m, mm, cm, ft or us-ft.
-        #[arg(long, default_value = "m")]
-        units: Units,
-        /// The file's up axis: x, y, z, -x, -y or -z.
-        #[arg(long, default_value = "z", allow_hyphen_values = true)]
-        up: UpAxis,
+        #[command(flatten)]
+        input: CloudArgs,
         /// Write Q with each point's region (colour and `region`/`class` fields) as PLY.
         #[arg(long)]
         ply: Option<PathBuf>,
@@ -65,6 +62,74 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Plan a route and its target walking trajectory S^0 (the macro level).
+    Route {
+        #[command(flatten)]
+        input: CloudArgs,
+        /// Start: `X,Y,Z` in metres, or a place name from the truth file beside the cloud.
+        #[arg(long, allow_hyphen_values = true)]
+        from: String,
+        /// Goal: `X,Y,Z` in metres, or a place name.
+        #[arg(long, allow_hyphen_values = true)]
+        to: String,
+        /// Who walks: adult or wheelchair.
+        #[arg(long, default_value = "adult")]
+        profile: String,
+        /// Print one JSON object instead of the text summary.
+        #[arg(long)]
+        json: bool,
+        /// Write a plan view (surfaces, obstacles, graph, cylinders, trajectory) as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
+    /// Walk the digital human step by step along the route (the micro level, B1–B5).
+    Walk {
+        #[command(flatten)]
+        input: CloudArgs,
+        /// Start: `X,Y,Z` in metres, or a place name from the truth file beside the cloud.
+        #[arg(long, allow_hyphen_values = true)]
+        from: String,
+        /// Goal: `X,Y,Z` in metres, or a place name.
+        #[arg(long, allow_hyphen_values = true)]
+        to: String,
+        /// Stature (m).
+        #[arg(long, default_value_t = 1.70)]
+        stature: f64,
+        /// Sex: f or m (body-segment proportions).
+        #[arg(long, default_value = "m")]
+        sex: String,
+        /// Walking speed: veryslow, slow, free, fast or veryfast.
+        #[arg(long, default_value = "free")]
+        speed: String,
+        /// Largest turn a step (degrees).
+        #[arg(long, default_value_t = 40.0)]
+        max_turn_deg: f64,
+        /// Write the motion as BVH.
+        #[arg(long)]
+        bvh: Option<PathBuf>,
+        /// Write a plan view of the route as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Print one JSON object instead of the text summary.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// The point cloud and how to read it.
+#[derive(clap::Args)]
+struct CloudArgs {
+    /// The point cloud (.ply, .pcd, .las, .laz, .e57, .xyz, .txt, .csv).
+    cloud: PathBuf,
+    /// Voxel size of Q (m).
+    #[arg(long, default_value_t = EnvironmentBuilder::default().voxel_size)]
+    voxel: f64,
+    /// Units of the file's coordinates: m, mm, cm, ft or us-ft.
+    #[arg(long, default_value = "m")]
+    units: Units,
+    /// The file's up axis: x, y, z, -x, -y or -z.
+    #[arg(long, default_value = "z", allow_hyphen_values = true)]
+    up: UpAxis,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -80,8 +145,13 @@ fn main() -> ExitCode {
         Command::Synth { kind: BuildingKind::Office, points, seed, out } => {
             synth_office(points, seed, &out)
         }
-        Command::Model { cloud, voxel, units, up, ply, json } => {
-            model(&cloud, voxel, units, up, ply.as_deref(), json)
+        Command::Model { input, ply, json } => model(&input, ply.as_deref(), json),
+        Command::Route { input, from, to, profile, json, svg } => {
+            route(&input, &from, &to, &profile, json, svg.as_deref())
+        }
+        Command::Walk { input, from, to, stature, sex, speed, max_turn_deg, bvh, svg, json } => {
+            let body = BodyArgs { stature, sex, speed, max_turn_deg };
+            walk(&input, &from, &to, &body, bvh.as_deref(), svg.as_deref(), json)
         }
     };
     match result {
@@ -120,22 +190,23 @@ fn truth_path(cloud: &Path) -> PathBuf {
     PathBuf::from(name)
 }
 
-fn model(
-    cloud: &Path,
-    voxel: f64,
-    units: Units,
-    up: UpAxis,
-    ply: Option<&Path>,
-    json: bool,
-) -> Result<()> {
-    let opts = ReadOptions { units, up, ..ReadOptions::default() };
+/// A model read and built, with the seconds of each stage (`read` first).
+struct Loaded {
+    model: EnvironmentModel,
+    points_read: u64,
+    points_dropped: u64,
+    seconds: Vec<(String, f64)>,
+}
+
+fn load(input: &CloudArgs) -> Result<Loaded> {
+    let opts = ReadOptions { units: input.units, up: input.up, ..ReadOptions::default() };
     let bar = ProgressBar::new(0).with_style(
         ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    bar.set_message(format!("reading {}", cloud.display()));
+    bar.set_message(format!("reading {}", input.cloud.display()));
     let t = Instant::now();
-    let read = io::read_cloud_with_progress(cloud, &opts, &mut |done, total| {
+    let read = io::read_cloud_with_progress(&input.cloud, &opts, &mut |done, total| {
         bar.set_length(total);
         bar.set_position(done);
     })?;
@@ -143,22 +214,215 @@ fn model(
     bar.finish_and_clear();
 
     let spinner = stage_spinner("building the model");
-    let builder = EnvironmentBuilder { voxel_size: voxel, ..EnvironmentBuilder::default() };
+    let builder = EnvironmentBuilder { voxel_size: input.voxel, ..EnvironmentBuilder::default() };
     let model = builder.build_with_progress(&read.cloud, &mut |stage| {
         spinner.set_message(format!("model: {stage}"))
     })?;
     spinner.finish_and_clear();
+    let mut seconds = vec![("read".to_string(), read_seconds)];
+    seconds.extend(model.stats().seconds.iter().cloned());
+    Ok(Loaded {
+        model,
+        points_read: read.points_read,
+        points_dropped: read.points_dropped,
+        seconds,
+    })
+}
 
+/// G_N over the model, timed into `seconds` as `graph`.
+fn graph_of(loaded: &Loaded, seconds: &mut Vec<(String, f64)>) -> Result<RouteGraph> {
+    let t = Instant::now();
+    let params = GraphParams::for_environment(loaded.model.params());
+    let graph = RouteGraph::build(&loaded.model, &params)?;
+    seconds.push(("graph".to_string(), t.elapsed().as_secs_f64()));
+    Ok(graph)
+}
+
+fn model(input: &CloudArgs, ply: Option<&Path>, json: bool) -> Result<()> {
+    let loaded = load(input)?;
+    let mut seconds = loaded.seconds.clone();
+    let graph = graph_of(&loaded, &mut seconds)?;
     if let Some(path) = ply {
-        write_q(&model, path)?;
+        write_q(&loaded.model, path)?;
     }
-    let summary = ModelSummary::new(&model, read.points_read, read.points_dropped, read_seconds);
+    let mut summary =
+        ModelSummary::new(&loaded.model, loaded.points_read, loaded.points_dropped, &seconds);
+    summary.graph_nodes = Some(graph.nodes().len());
+    summary.graph_edges = Some(graph.edges().len());
     if json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
         print_model(&summary);
     }
     Ok(())
+}
+
+fn route(
+    input: &CloudArgs,
+    from: &str,
+    to: &str,
+    profile: &str,
+    json: bool,
+    svg: Option<&Path>,
+) -> Result<()> {
+    let cost = Profile::preset(profile)
+        .ok_or_else(|| format!("unknown profile `{profile}` (use adult or wheelchair)"))?;
+    let start = place(&input.cloud, from)?;
+    let goal = place(&input.cloud, to)?;
+    let loaded = load(input)?;
+    let mut seconds = loaded.seconds.clone();
+    let graph = graph_of(&loaded, &mut seconds)?;
+    let t = Instant::now();
+    let plan = plan_route(&loaded.model, &graph, start, goal, &cost, &PlanOptions::default());
+    seconds.push(("route".to_string(), t.elapsed().as_secs_f64()));
+    if let (Some(path), Ok(p)) = (svg, &plan) {
+        routegraph::svg::write_plan(
+            path,
+            &loaded.model,
+            &graph,
+            Some(&p.route),
+            Some(&p.trajectory),
+        )?;
+    }
+    // Endpoints off every walk surface are bad input; an unreachable goal is an answer.
+    if let Err(e @ routegraph::Error::OffSurface { .. }) = &plan {
+        return Err(e.to_string().into());
+    }
+    let summary = RouteSummary::from_result(profile, &plan);
+    if json {
+        let mut value = serde_json::to_value(&summary)?;
+        if let Some(obj) = value.as_object_mut() {
+            obj.insert("seconds".into(), seconds_json(&seconds));
+        }
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(());
+    }
+    match &plan {
+        Ok(p) => println!(
+            "{profile}: reachable, {:.2} m, rise {:+.2} m, {} steps up, {} down, \
+             narrowest half-width {:.2} m, {} trajectory points",
+            summary.length_m.unwrap_or(0.0),
+            summary.rise_m.unwrap_or(0.0),
+            summary.steps_up.unwrap_or(0),
+            summary.steps_down.unwrap_or(0),
+            summary.min_clearance_m.unwrap_or(0.0),
+            p.trajectory.points.len()
+        ),
+        Err(e) => println!("{profile}: not reachable: {e}"),
+    }
+    Ok(())
+}
+
+/// `X,Y,Z`, or a place named in the truth file beside the cloud (`b.ply.truth.json`).
+fn place(cloud: &Path, spec: &str) -> Result<DVec3> {
+    let parts: Vec<&str> = spec.split(',').map(str::trim).collect();
+    if parts.len() == 3 {
+        let v: Vec<f64> = parts.iter().filter_map(|p| p.parse().ok()).collect();
+        if v.len() == 3 && v.iter().all(|x| x.is_finite()) {
+            return Ok(DVec3::new(v[0], v[1], v[2]));
+        }
+        return Err(format!("`{spec}` is not a point X,Y,Z in metres").into());
+    }
+    let truth = truth_path(cloud);
+    let text = std::fs::read_to_string(&truth).map_err(|e| {
+        format!("`{spec}` is not X,Y,Z and no truth file names it ({}: {e})", truth.display())
+    })?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", truth.display()))?;
+    let places = value.get("places").and_then(|p| p.as_object());
+    let found = places.and_then(|p| p.get(spec)).and_then(|p| p.as_array());
+    let xyz: Option<Vec<f64>> = found.map(|a| a.iter().filter_map(|v| v.as_f64()).collect());
+    match xyz {
+        Some(v) if v.len() == 3 => Ok(DVec3::new(v[0], v[1], v[2])),
+        _ => {
+            let names: Vec<&str> =
+                places.map(|p| p.keys().map(String::as_str).collect()).unwrap_or_default();
+            Err(format!("no place `{spec}` in {} (places: {})", truth.display(), names.join(", "))
+                .into())
+        }
+    }
+}
+
+/// Who walks, and how.
+struct BodyArgs {
+    stature: f64,
+    sex: String,
+    speed: String,
+    max_turn_deg: f64,
+}
+
+fn walk(
+    input: &CloudArgs,
+    from: &str,
+    to: &str,
+    who: &BodyArgs,
+    bvh: Option<&Path>,
+    svg: Option<&Path>,
+    json: bool,
+) -> Result<()> {
+    let sex = match who.sex.to_ascii_lowercase().as_str() {
+        "f" | "female" => Sex::Female,
+        "m" | "male" => Sex::Male,
+        other => return Err(format!("unknown sex `{other}` (use f or m)").into()),
+    };
+    let speed = Speed::from_name(&who.speed).ok_or_else(|| {
+        format!("unknown speed `{}` (use veryslow, slow, free, fast or veryfast)", who.speed)
+    })?;
+    if !(who.max_turn_deg > 0.0 && who.max_turn_deg <= 180.0) {
+        return Err(format!("--max-turn-deg {} must be in (0, 180]", who.max_turn_deg).into());
+    }
+    let body = Body::new(who.stature, sex, None)?;
+    let start = place(&input.cloud, from)?;
+    let goal = place(&input.cloud, to)?;
+    let loaded = load(input)?;
+    let mut seconds = loaded.seconds.clone();
+    let graph = graph_of(&loaded, &mut seconds)?;
+    let t = Instant::now();
+    let plan =
+        plan_route(&loaded.model, &graph, start, goal, &Profile::adult(), &PlanOptions::default())?;
+    seconds.push(("route".to_string(), t.elapsed().as_secs_f64()));
+    if let Some(path) = svg {
+        let (route, s0) = (Some(&plan.route), Some(&plan.trajectory));
+        routegraph::svg::write_plan(path, &loaded.model, &graph, route, s0)?;
+    }
+    let walker = Walker::with_bundled(body, speed)?;
+    let options = WalkOptions { max_turn: who.max_turn_deg.to_radians(), ..WalkOptions::default() };
+    let spinner = stage_spinner("walking");
+    let walked = walker.walk(&loaded.model, &plan.trajectory.points, &options)?;
+    spinner.finish_and_clear();
+    if let Some(path) = bvh {
+        dhm::bvh::write_bvh_file(
+            walker.body().skeleton(),
+            &walked.motion,
+            &Default::default(),
+            path,
+        )?;
+    }
+    let summary = walked.summary();
+    let mut value = serde_json::to_value(&summary)?;
+    if let Some(obj) = value.as_object_mut() {
+        let mut all: Vec<(String, f64)> = seconds;
+        all.extend(summary.seconds.iter().map(|(k, v)| (k.clone(), *v)));
+        obj.insert("seconds".into(), seconds_json(&all));
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else {
+        println!(
+            "{}: {} steps, {:.2} m in {:.1} s, largest turn {:.0}°{}",
+            if summary.reached { "reached" } else { "stopped" },
+            summary.steps,
+            summary.path_length_m,
+            summary.walk_time_s,
+            summary.max_turn_deg,
+            summary.stop.as_ref().map(|r| format!(" ({r:?})")).unwrap_or_default()
+        );
+    }
+    Ok(())
+}
+
+fn seconds_json(seconds: &[(String, f64)]) -> serde_json::Value {
+    serde_json::Value::Object(seconds.iter().map(|(k, v)| (k.clone(), (*v).into())).collect())
 }
 
 fn print_model(s: &ModelSummary) {

@@ -1,0 +1,120 @@
+//! Speed of one step (SPEC: the paper took 160 ms for a step of 100 frames; the target here
+//! is 2 ms): the whole step B2–B5, and B2 (turn, probe, foothold search) and B3 (the target
+//! posture by CCD-IK) alone, in steady straight walking and in a 30° turn, on a floor of
+//! points on a 2 cm grid and on an environment model built from a scanned-like flat floor.
+//!
+//! Run: `CARGO_TARGET_DIR=/work/target-gait cargo bench -p gait --bench step`.
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use dhm::{Body, Sex, Side};
+use gait::{MostPoints, StepOutcome, WalkOptions, WalkState, Walker};
+use glam::{DVec2, DVec3};
+use pointenv::{
+    Cylinder, EnvironmentBuilder, PointCloud, RegionHit, Support, SurfaceSample, WalkSurface,
+};
+
+/// An endless floor of points every 2 cm at z = 0, queried exactly.
+struct GridFloor;
+
+impl WalkSurface for GridFloor {
+    fn regions_in_cylinder(&self, c: &Cylinder) -> Vec<RegionHit> {
+        if c.z_min > 0.0 || c.z_max < 0.0 {
+            return vec![];
+        }
+        let s = 0.02;
+        let (i0, i1) = (
+            ((c.centre.x - c.radius) / s).floor() as i64,
+            ((c.centre.x + c.radius) / s).ceil() as i64,
+        );
+        let (j0, j1) = (
+            ((c.centre.y - c.radius) / s).floor() as i64,
+            ((c.centre.y + c.radius) / s).ceil() as i64,
+        );
+        let (mut n, mut sum) = (0usize, DVec2::ZERO);
+        for i in i0..=i1 {
+            for j in j0..=j1 {
+                let p = DVec2::new(i as f64 * s, j as f64 * s);
+                if p.distance_squared(c.centre) <= c.radius * c.radius {
+                    n += 1;
+                    sum += p;
+                }
+            }
+        }
+        if n == 0 {
+            return vec![];
+        }
+        vec![RegionHit { region: 0, count: n, centroid: (sum / n as f64).extend(0.0) }]
+    }
+    fn support(&self, _: DVec2, _: f64, _: f64) -> Option<Support> {
+        Some(Support { z: 0.0, region: 0, bridged: false })
+    }
+    fn support_below(&self, p: DVec3, t: f64) -> Option<Support> {
+        self.support(p.truncate(), p.z, t)
+    }
+    fn region_count(&self) -> usize {
+        1
+    }
+    fn surface_samples(&self, _: f64) -> Vec<SurfaceSample> {
+        vec![]
+    }
+}
+
+/// A walker after a few straight steps along +X, and the state it is in.
+fn steady(walker: &Walker, surface: &dyn WalkSurface, opts: &WalkOptions) -> WalkState {
+    let mut state = walker.start(surface, DVec3::ZERO, 0.0, Side::Right, opts).expect("start");
+    for _ in 0..4 {
+        let target = state.pose.root_position + DVec3::new(3.0, 0.0, 0.0);
+        match walker.step(surface, &MostPoints::default(), &state, target, opts).expect("step") {
+            StepOutcome::Stepped(s) => state = walker.advance(&state, &s),
+            StepOutcome::Stopped(r) => panic!("stopped: {r:?}"),
+        }
+    }
+    state
+}
+
+fn bench(c: &mut Criterion) {
+    let body = Body::new(1.70, Sex::Female, None).expect("body");
+    let walker = Walker::with_bundled(body, gait::Speed::Free).expect("walker");
+    let opts = WalkOptions::default();
+    let rule = MostPoints::default();
+
+    // A scanned-like flat floor, 12 × 4 m at 2 cm, as an environment model.
+    let mut pts = Vec::new();
+    for i in 0..=600 {
+        for j in 0..=200 {
+            pts.push(DVec3::new(-2.0 + i as f64 * 0.02, -2.0 + j as f64 * 0.02, 0.0));
+        }
+    }
+    let model =
+        EnvironmentBuilder::default().build(&PointCloud::from_positions(pts)).expect("model");
+
+    let surfaces: [(&str, &dyn WalkSurface); 2] = [("grid", &GridFloor), ("model", &model)];
+    for (name, surface) in surfaces {
+        let state = steady(&walker, surface, &opts);
+        let ahead = state.pose.root_position + DVec3::new(3.0, 0.0, 0.0);
+        let left = {
+            let a = state.heading + 30f64.to_radians();
+            state.pose.root_position + 3.0 * DVec3::new(a.cos(), a.sin(), 0.0)
+        };
+        let mut g = c.benchmark_group(format!("step/{name}"));
+        for (case, target) in [("straight", ahead), ("turn30", left)] {
+            g.bench_function(format!("b2_b5_100_frames/{case}"), |b| {
+                b.iter(|| walker.step(surface, &rule, black_box(&state), target, &opts))
+            });
+            g.bench_function(format!("b2_foothold/{case}"), |b| {
+                b.iter(|| walker.foothold(surface, &rule, black_box(&state), target, 1.0, &opts))
+            });
+            let search =
+                walker.foothold(surface, &rule, &state, target, 1.0, &opts).expect("search");
+            g.bench_function(format!("b3_target_posture/{case}"), |b| {
+                b.iter(|| walker.target_posture(black_box(&state), &search, &opts))
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

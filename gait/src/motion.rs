@@ -1,0 +1,135 @@
+//! SPEC B5: the step's n_φ = 100 frames (φ = 0.01, 0.02, …, 1).
+//!
+//! Each frame starts from B4's simulated stance leg and pelvis (the stance hip's rotation
+//! advanced by θ_turn / n_φ a frame, the stance foot rolling over heel and toes, the pelvis
+//! rising and falling on it); the trunk, arms and the swing leg's hip rotation and foot follow
+//! the keyframes from F_s to F_t; the swing hip's flexion and abduction and the swing knee
+//! come from the closed-form leg IK so that the swing ankle reaches f_a^P(φ). Where the
+//! swing toes would then dip below the floor (early swing: the ankle path is linear in φ
+//! while the foot still points down from push-off), the toes extend, then the ankle
+//! dorsiflexes, just enough to keep the toe tip on the floor.
+
+use dhm::{LegDofs, Pose, Side, Skeleton, TwoLinkLegIk, JOINT_DOF_COUNT};
+
+use crate::curves::{blend_weight, StepCurves};
+use crate::kinematics::{leg_points_of, stance_dofs};
+use crate::profile::{GaitProfile, FRAMES_PER_STEP};
+use crate::spline::smoothstep;
+
+/// The swing toes return from their push-off extension over this part of the step.
+const SWING_TOE_RETURN: f64 = 0.3;
+/// Fastest return of the swing toes toward neutral after toe-off, radians per frame (5°).
+const TOE_RETURN_PER_FRAME: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// B5: the frames of one step.
+pub(crate) fn step_frames(
+    skeleton: &Skeleton,
+    profile: &GaitProfile,
+    swing: Side,
+    curves: &StepCurves,
+    solver: &TwoLinkLegIk,
+) -> Vec<Pose> {
+    let stance = swing.opposite();
+    let sw = LegDofs::of(swing);
+    let mut driven = [false; JOINT_DOF_COUNT];
+    for d in stance_dofs(stance) {
+        driven[d.index()] = true;
+    }
+    driven[LegDofs::of(stance).toe_extension.index()] = true;
+    for d in [sw.hip_flexion, sw.hip_abduction, sw.knee_flexion] {
+        driven[d.index()] = true;
+    }
+    let toe = sw.toe_extension.index();
+    let toe_limits = skeleton.limits(sw.toe_extension);
+    let mut previous_toe = curves.start_swing_toe;
+    let mut frames = Vec::with_capacity(FRAMES_PER_STEP);
+    for i in 1..=FRAMES_PER_STEP {
+        let phase = i as f64 / FRAMES_PER_STEP as f64;
+        let key = profile.keyframe(swing, i);
+        let mut pose = curves.stance_frames[i - 1];
+        let s = blend_weight(phase);
+        for c in 0..JOINT_DOF_COUNT {
+            if driven[c] {
+                continue;
+            }
+            let w = if c == toe { smoothstep(0.0, SWING_TOE_RETURN, phase) } else { s };
+            let v = key.angle[c] + (1.0 - w) * curves.offset_start[c] + w * curves.offset_end[c];
+            let dof = dhm::Dof::ALL[c];
+            pose.angles[c] = skeleton.limits(dof).clamp(v);
+        }
+        solver.solve_ankle_in_pelvis(skeleton, &mut pose, swing, curves.ankle_in_pelvis[i - 1]);
+        if i < FRAMES_PER_STEP {
+            // (the last frame is F_t, whose heel B3 placed)
+            keep_toes_above(skeleton, &mut pose, swing, curves.swing_floor[i - 1]);
+        }
+        // once off the floor the toes return to neutral at a bounded rate, not in one frame
+        let t = toe_limits.clamp(pose.angles[toe].max(previous_toe - TOE_RETURN_PER_FRAME));
+        pose.angles[toe] = if i == FRAMES_PER_STEP { pose.angles[toe] } else { t };
+        previous_toe = pose.angles[toe];
+        frames.push(pose);
+    }
+    frames
+}
+
+/// Raises the swing toe tip to the floor at `floor` if it is below: first the toes extend,
+/// at most until they lie flat, then the ankle dorsiflexes (the toes kept flat), each just
+/// enough (bisection), so the correction grows continuously with the penetration.
+fn keep_toes_above(skeleton: &Skeleton, pose: &mut Pose, swing: Side, floor: f64) {
+    let leg = LegDofs::of(swing);
+    let (toe, dorsi) = (leg.toe_extension, leg.ankle_dorsiflexion);
+    let pts = leg_points_of(skeleton, pose, swing);
+    if pts.toe_tip.z >= floor {
+        return;
+    }
+    let toe_lim = skeleton.limits(toe);
+    let t0 = pose.angle(toe);
+    let flat = |pose: &Pose| {
+        let p = leg_points_of(skeleton, pose, swing).pitch();
+        toe_lim.clamp((-p).max(t0))
+    };
+    let tip = |pose: &Pose| leg_points_of(skeleton, pose, swing).toe_tip.z;
+    // toes: between their angle and flat
+    let t1 = flat(pose);
+    pose.set_angle(toe, t1);
+    if tip(pose) >= floor {
+        let (mut lo, mut hi) = (t0, t1);
+        for _ in 0..BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            pose.set_angle(toe, mid);
+            if tip(pose) >= floor {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        pose.set_angle(toe, hi);
+        return;
+    }
+    // ankle: dorsiflex with the toes kept flat
+    let d0 = pose.angle(dorsi);
+    let d1 = skeleton.limits(dorsi).max.max(d0);
+    let set = |pose: &mut Pose, d: f64| {
+        pose.set_angle(dorsi, d);
+        pose.set_angle(toe, t0);
+        let t = flat(pose);
+        pose.set_angle(toe, t);
+    };
+    set(pose, d1);
+    if tip(pose) < floor {
+        return;
+    }
+    let (mut lo, mut hi) = (d0, d1);
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        set(pose, mid);
+        if tip(pose) >= floor {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    set(pose, hi);
+}
+
+/// Bisection steps of the toe-clearance correction (angle resolution ≈ range / 2¹²).
+const BISECTIONS: usize = 12;

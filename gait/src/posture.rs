@@ -1,0 +1,197 @@
+//! SPEC B3: the whole-body target posture F_t at the swing heel's strike.
+//!
+//! Start from the keyframe F_{r,l}(φ = 1) turned to the new heading (the stance hip rotated
+//! back so the planted stance foot keeps its yaw), the stance toe on its contact;
+//! then CCD inverse kinematics on the legs, the two hips symmetric and the stance toe tip
+//! planted (the pelvis moves), until the swing heel is within d_h of x_ht. If the solved
+//! swing foot points its toes below its heel, its ankle is raised to level and the solve
+//! repeats from there (a few times); the best toes-up posture is kept. A result within
+//! [`FINISH_RADIUS`] but not d_h (CCD stalls now and then) is finished by the closed-form leg
+//! IK on the swing leg alone. When the swing leg still falls short (a shorter or a higher or
+//! lower step than the keyframe's: the pelvis must sink or rise), the stance knee joins in:
+//! a few trial bends or stretches of it, each followed by the solve above.
+
+use dhm::{
+    Anchor, CcdIk, FootPoint, IkGoal, IkSolver, JointLimits, LegDofs, Pose, Side, Skeleton,
+    TwoLinkLegIk,
+};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::Result;
+use crate::kinematics::{
+    leg_points_of, pin_foot_yaw, place_stance, stance_turn_rotation, StanceContact,
+};
+use crate::source::Keyframe;
+
+/// How far B3's CCD may turn a hip's internal rotation from the start posture's, radians.
+pub const ROTATION_SLACK: f64 = 3.0 * std::f64::consts::PI / 180.0;
+/// How far B3's CCD may change a hip's abduction from the start posture's, radians.
+pub const ABDUCTION_SLACK: f64 = 12.0 * std::f64::consts::PI / 180.0;
+
+/// How far B3's CCD may bend or straighten the swing knee from the keyframe's, radians: a
+/// heel strike needs a nearly straight knee; targets that would need more are reached with a
+/// shorter step instead.
+pub const KNEE_SLACK: f64 = 20.0 * std::f64::consts::PI / 180.0;
+
+/// A CCD result this close to the target is finished with the closed-form leg IK, m.
+pub const FINISH_RADIUS: f64 = 0.02;
+
+/// The CCD solver of B3: 5 mm (d_h), symmetric hips, the stance toe tip planted, hip and knee
+/// only (the swing ankle keeps the keyframe's angle, so the heel, not the toes, lands).
+pub fn method_solver(tolerance: f64) -> CcdIk {
+    CcdIk {
+        tolerance,
+        hip_symmetry: true,
+        anchor: Anchor::OppositeFoot(FootPoint::ToeTip),
+        include_ankle: false,
+        ..CcdIk::default()
+    }
+}
+
+/// The result of B3.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TargetPosture {
+    /// F_t.
+    pub pose: Pose,
+    /// Distance from the swing heel of F_t to x_ht, m.
+    pub error: f64,
+    /// `error` < d_h.
+    pub converged: bool,
+    /// CCD sweeps used (all solves).
+    pub iterations: u32,
+}
+
+/// Computes F_t (see the module docs). `key` is F_swing(1), `heading` the new walking
+/// direction (radians), `turn` this step's θ_turn, `contact` the stance foot's contacts,
+/// `stance_yaw` the planted stance foot's yaw.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn target_posture(
+    skeleton: &Skeleton,
+    solver: &CcdIk,
+    key: &Keyframe,
+    heading: f64,
+    turn: f64,
+    swing: Side,
+    contact: &StanceContact,
+    stance_yaw: f64,
+    target: DVec3,
+) -> Result<TargetPosture> {
+    let stance = swing.opposite();
+    let mut pose = Pose::default();
+    key.apply_to(&mut pose, heading);
+    let rot = LegDofs::of(stance).hip_rotation;
+    pose.set_angle(rot, pose.angle(rot) + stance_turn_rotation(stance, turn));
+    skeleton.clamp_to_limits(&mut pose);
+    pin_foot_yaw(skeleton, &mut pose, stance, stance_yaw);
+    place_stance(skeleton, &mut pose, stance, 1.0, contact);
+    // CCD moves one DOF at a time to its best angle; left free, the hip rotations (about the
+    // thighs' long axes) take up small corrections with large, unnatural twists, and the knee
+    // folds. Keep them, and the abductions, near the keyframe's (turned) values for this
+    // solve.
+    let mut skeleton = skeleton.clone();
+    for side in [Side::Right, Side::Left] {
+        let leg = LegDofs::of(side);
+        for (dof, half) in [
+            (leg.hip_rotation, ROTATION_SLACK),
+            (leg.hip_abduction, ABDUCTION_SLACK),
+            (leg.knee_flexion, KNEE_SLACK),
+        ] {
+            let l = skeleton.limits(dof);
+            let q = pose.angle(dof);
+            let narrowed = JointLimits { min: (q - half).max(l.min), max: (q + half).min(l.max) };
+            if narrowed.is_valid() {
+                skeleton.set_limits(dof, narrowed)?;
+            }
+        }
+    }
+    let skeleton = &skeleton;
+    let goal = IkGoal::heel(swing, target);
+    let mut iterations = 0;
+    // The swing leg alone cannot lower or raise the pelvis, which rides on the stance leg:
+    // when it falls short, the stance knee takes part too, a coordinate step at a time
+    // (CCD over the lower limbs: the stance knee, then the symmetric hips and swing knee).
+    let knee = LegDofs::of(stance).knee_flexion;
+    let mut best = solve_from(skeleton, solver, &goal, pose, &mut iterations)?;
+    for delta in STANCE_KNEE_STEPS {
+        if best.1 < solver.tolerance {
+            break;
+        }
+        let mut start = pose;
+        let k = skeleton.limits(knee).clamp(start.angle(knee) + delta.to_radians());
+        if k == start.angle(knee) {
+            continue;
+        }
+        start.set_angle(knee, k);
+        place_stance(skeleton, &mut start, stance, 1.0, contact);
+        let candidate = solve_from(skeleton, solver, &goal, start, &mut iterations)?;
+        if candidate.1 < best.1 {
+            best = candidate;
+        }
+    }
+    let (pose, error) = best;
+    Ok(TargetPosture { pose, error, converged: error < solver.tolerance, iterations })
+}
+
+/// Stance-knee changes B3 tries, in order, when the swing leg alone misses, degrees.
+const STANCE_KNEE_STEPS: [f64; 6] = [5.0, -5.0, 10.0, -10.0, 15.0, 20.0];
+
+/// CCD on the swing hip and knee (hips symmetric, the stance toe planted) from `start`; if
+/// the solved foot points its toes down, level them and solve again from there (alternating
+/// projections), keeping the best toes-up posture. A result within [`FINISH_RADIUS`] but not
+/// the tolerance (CCD stalls now and then, a sweep gaining < 0.1 %) is finished by the
+/// closed-form leg IK on the swing leg (pelvis fixed), which bends the hips' symmetry by only
+/// what those millimetres need. Returns the pose and its heel error.
+fn solve_from(
+    skeleton: &Skeleton,
+    solver: &CcdIk,
+    goal: &IkGoal,
+    start: Pose,
+    iterations: &mut u32,
+) -> Result<(Pose, f64)> {
+    let swing = goal.side;
+    let heel_error = |p: &Pose| (leg_points_of(skeleton, p, swing).heel - goal.target).length();
+    let mut best = (start, heel_error(&start));
+    let mut current = start;
+    for _ in 0..6 {
+        if best.1 < solver.tolerance {
+            break;
+        }
+        let sol = solver.solve(skeleton, &current, goal)?;
+        *iterations += sol.outcome.iterations;
+        let mut p = sol.pose;
+        let changed = keep_toes_up(skeleton, &mut p, swing);
+        let e = heel_error(&p);
+        if e < best.1 {
+            best = (p, e);
+        }
+        if !changed {
+            break;
+        }
+        current = p;
+    }
+    if best.1 >= solver.tolerance && best.1 < FINISH_RADIUS {
+        let mut p = best.0;
+        let local = p.root_frame().inverse().transform_point3(goal.target);
+        TwoLinkLegIk::default().solve_in_pelvis(skeleton, &mut p, swing, FootPoint::Heel, local);
+        let toes_down = leg_points_of(skeleton, &p, swing).pitch() < 0.0;
+        let e = heel_error(&p);
+        if e < best.1 && !toes_down {
+            best = (p, e);
+        }
+    }
+    Ok(best)
+}
+
+/// At heel strike the toes must not point below the heel: raise them to level if they do.
+/// Returns whether the pose was changed.
+fn keep_toes_up(skeleton: &Skeleton, pose: &mut Pose, swing: Side) -> bool {
+    let pitch = leg_points_of(skeleton, pose, swing).pitch();
+    if pitch < 0.0 {
+        let d = LegDofs::of(swing).ankle_dorsiflexion;
+        pose.set_angle(d, skeleton.limits(d).clamp(pose.angle(d) - pitch));
+        true
+    } else {
+        false
+    }
+}

@@ -1,0 +1,399 @@
+//! The target walking trajectory S^0: the route turned into a smooth line on the walk
+//! surfaces, inside the clearance cylinders.
+//!
+//! 1. Each route node's disc is its cylinder shrunk by the body's half-width, and kept
+//!    within the node's margin to the edge of its level surface (so the line does not cut
+//!    across a step it does not walk, or off a platform).
+//! 2. The string is pulled taut through the chain of discs ([`crate::funnel`]): corners
+//!    are cut where the clearance allows.
+//! 3. The taut line is resampled, smoothed by a Catmull-Rom spline through the samples,
+//!    and resampled again at a regular spacing.
+//! 4. Each point is kept inside the disc of the route node it belongs to, and put on the
+//!    walk surface there (z = the support height). Where no surface is found, the point
+//!    falls back to that node's position.
+
+use glam::{DVec2, DVec3};
+use pointenv::{ObstacleQuery, WalkSurface};
+use serde::{Deserialize, Serialize};
+use splines::{Interpolation, Key, Spline};
+
+use crate::error::{Error, Result};
+use crate::funnel;
+use crate::graph::{NodeId, RouteGraph};
+use crate::search::Route;
+use crate::standing;
+
+/// Parameters of the target trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TrajectoryParams {
+    /// Spacing of the trajectory points (m). Default 0.35: half a step.
+    pub spacing_m: f64,
+    /// Whether to smooth the taut line (Catmull-Rom). Default true.
+    pub smooth: bool,
+    /// Samples of the spline per spacing, for measuring its length. Default 8.
+    pub spline_samples: usize,
+}
+
+impl Default for TrajectoryParams {
+    fn default() -> Self {
+        Self { spacing_m: 0.35, smooth: true, spline_samples: 8 }
+    }
+}
+
+/// The target trajectory S^0 = {s_k}: points on the walk surfaces at a regular spacing,
+/// for the walker to follow.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Trajectory {
+    /// The points s_k, on the walk surfaces (m).
+    pub points: Vec<DVec3>,
+    /// For each point, the route node whose cylinder holds it.
+    pub nodes: Vec<NodeId>,
+    /// For each point, the clearance there (m): the free half-width, capped at the graph's
+    /// [`max_radius_m`](crate::GraphParams::max_radius_m).
+    pub clearance_m: Vec<f64>,
+    /// The spacing asked for (m).
+    pub spacing_m: f64,
+}
+
+impl Trajectory {
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// True when there is no point.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Length of the polyline through the points (m, 3D).
+    pub fn length_m(&self) -> f64 {
+        self.points.windows(2).map(|w| w[0].distance(w[1])).sum()
+    }
+
+    /// Length of the polyline through the points, horizontally (m).
+    pub fn horizontal_length_m(&self) -> f64 {
+        self.points.windows(2).map(|w| w[0].truncate().distance(w[1].truncate())).sum()
+    }
+
+    /// Least clearance along it (m); 0 when empty.
+    pub fn min_clearance_m(&self) -> f64 {
+        let m = self.clearance_m.iter().copied().fold(f64::INFINITY, f64::min);
+        if m.is_finite() {
+            m
+        } else {
+            0.0
+        }
+    }
+
+    /// The trajectory of `route` on `graph`, over environment `env`, for a body of
+    /// half-width `half_width_m`.
+    ///
+    /// # Errors
+    ///
+    /// [`Error::InvalidParameter`] for a spacing or half-width out of range, or a route
+    /// with nodes not in `graph`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use pointenv::{EnvironmentBuilder, PointCloud};
+    /// use routegraph::{GraphParams, Profile, RouteGraph, SearchOptions, Trajectory, TrajectoryParams};
+    ///
+    /// let pts = (0..250)
+    ///     .flat_map(|i| (0..100).map(move |j| DVec3::new(i as f64 * 0.02, j as f64 * 0.02, 0.0)))
+    ///     .collect();
+    /// let env = EnvironmentBuilder::default().build(&PointCloud::from_positions(pts))?;
+    /// let graph = RouteGraph::build(&env, &GraphParams::default())?;
+    /// let walker = Profile::adult();
+    /// let (a, b) = (DVec3::new(0.5, 0.6, 0.0), DVec3::new(4.5, 1.4, 0.0));
+    /// let route = graph.route(a, b, &walker, &SearchOptions::default())?;
+    /// let s0 = Trajectory::from_route(&env, &graph, &route, walker.half_width_m, &TrajectoryParams::default())?;
+    /// // A straight line across the open floor, every 0.35 m.
+    /// assert!((s0.length_m() - a.distance(b)).abs() < 0.05);
+    /// assert!(s0.points.windows(2).all(|w| w[0].distance(w[1]) < 0.36));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn from_route<W>(
+        env: &W,
+        graph: &RouteGraph,
+        route: &Route,
+        half_width_m: f64,
+        params: &TrajectoryParams,
+    ) -> Result<Self>
+    where
+        W: WalkSurface + ObstacleQuery + ?Sized,
+    {
+        let spacing = params.spacing_m;
+        if !(spacing.is_finite() && spacing >= 0.01) {
+            return Err(Error::InvalidParameter {
+                name: "spacing_m",
+                value: spacing,
+                reason: "must be finite and at least 0.01 m",
+            });
+        }
+        if !(half_width_m.is_finite() && half_width_m >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "half_width_m",
+                value: half_width_m,
+                reason: "must be finite and ≥ 0",
+            });
+        }
+        if let Some(&bad) = route.nodes.iter().find(|&&v| graph.node(v).is_none()) {
+            return Err(Error::InvalidParameter {
+                name: "route.nodes",
+                value: f64::from(bad),
+                reason: "names a node that is not in the graph",
+            });
+        }
+        let ctx = Ctx::new(env, graph, route, half_width_m);
+        let mut traj = Trajectory { spacing_m: spacing, ..Self::default() };
+        if ctx.centres.is_empty() {
+            return Ok(traj);
+        }
+        let start = ctx.end_point(route.start, 0);
+        let goal = ctx.end_point(route.goal, ctx.centres.len() - 1);
+
+        // 2. The taut string.
+        let mut portals = Vec::with_capacity(ctx.centres.len() + 1);
+        portals.push((start, start));
+        for k in 0..ctx.centres.len() - 1 {
+            portals.push(funnel::portal(
+                ctx.centres[k],
+                ctx.rho[k],
+                ctx.centres[k + 1],
+                ctx.rho[k + 1],
+            ));
+        }
+        portals.push((goal, goal));
+        let taut = funnel::pull(&portals);
+
+        // 3. Smooth and resample.
+        let line = if params.smooth && taut.len() > 2 {
+            let keys = resample(&taut, spacing);
+            let dense = catmull_rom(&keys, params.spline_samples.clamp(1, 64));
+            resample(&dense, spacing)
+        } else {
+            resample(&taut, spacing)
+        };
+
+        // 4. Into the discs, onto the surfaces.
+        let mut k = 0usize;
+        let last = line.len().saturating_sub(1);
+        for (i, q) in line.into_iter().enumerate() {
+            let (node_k, p) = if i == 0 {
+                (0, ctx.place(start, 0))
+            } else if i == last {
+                (ctx.centres.len() - 1, ctx.place(goal, ctx.centres.len() - 1))
+            } else {
+                k = ctx.owner(q, k);
+                (k, ctx.place(q, k))
+            };
+            if traj.points.last().is_some_and(|l: &DVec3| l.distance(p) < 1e-9) {
+                continue;
+            }
+            let v = route.nodes[node_k];
+            let gp = graph.params();
+            let c = env.clearance(p, gp.foot_height_m, gp.body_height_m, gp.max_radius_m);
+            traj.points.push(p);
+            traj.nodes.push(v);
+            traj.clearance_m.push(if c.is_finite() { c.clamp(0.0, gp.max_radius_m) } else { 0.0 });
+        }
+        Ok(traj)
+    }
+}
+
+/// What the trajectory needs of the route.
+struct Ctx<'a, W: ?Sized> {
+    env: &'a W,
+    graph: &'a RouteGraph,
+    /// Node positions.
+    pos: Vec<DVec3>,
+    /// Node positions, horizontally.
+    centres: Vec<DVec2>,
+    /// Disc radii: cylinder less half-width, within the margin.
+    rho: Vec<f64>,
+    /// Height range a point in node k's disc may take: the largest rise of the route's
+    /// edges at k, plus the slope across the disc.
+    reach: Vec<f64>,
+}
+
+impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
+    fn new(env: &'a W, graph: &'a RouteGraph, route: &Route, w: f64) -> Self {
+        let nodes: Vec<_> = route.nodes.iter().filter_map(|&v| graph.node(v)).collect();
+        let pos: Vec<DVec3> = nodes.iter().map(|n| n.position).collect();
+        let centres = pos.iter().map(|p| p.truncate()).collect();
+        let rho =
+            nodes.iter().map(|n| (n.radius_m - w).min(n.margin_m).clamp(0.0, n.radius_m)).collect();
+        let gp = graph.params();
+        let cap = gp.max_step_m + gp.height_tolerance_m;
+        let reach = (0..nodes.len())
+            .map(|k| {
+                let mut r = nodes[k].grade() * nodes[k].radius_m;
+                if k > 0 {
+                    r = r.max((pos[k].z - pos[k - 1].z).abs());
+                }
+                if k + 1 < pos.len() {
+                    r = r.max((pos[k + 1].z - pos[k].z).abs());
+                }
+                (r + 0.03).min(cap)
+            })
+            .collect();
+        Self { env, graph, pos, centres, rho, reach }
+    }
+
+    /// The route's requested end, if it lies in the end node's disc on a surface; else
+    /// the node.
+    fn end_point(&self, want: DVec3, k: usize) -> DVec2 {
+        let xy = want.truncate();
+        if want.is_finite()
+            && xy.distance(self.centres[k]) <= self.rho[k]
+            && self.surface(xy, k).is_some()
+        {
+            xy
+        } else {
+            self.centres[k]
+        }
+    }
+
+    /// The route node a point belongs to, searching ahead of `from`: the nearest whose
+    /// disc holds it, else the nearest.
+    fn owner(&self, q: DVec2, from: usize) -> usize {
+        let hi = (from + 16).min(self.centres.len());
+        let mut best_in: Option<(f64, usize)> = None;
+        let mut best: (f64, usize) = (f64::INFINITY, from);
+        for k in from..hi {
+            let d = q.distance(self.centres[k]);
+            if d <= self.rho[k] && best_in.is_none_or(|b| d < b.0) {
+                best_in = Some((d, k));
+            }
+            if d < best.0 {
+                best = (d, k);
+            }
+        }
+        best_in.map_or(best.1, |b| b.1)
+    }
+
+    /// Height of the walk surface at `xy` for node k, if there is one within reach.
+    fn surface(&self, xy: DVec2, k: usize) -> Option<f64> {
+        let z = self.pos[k].z;
+        let r = self.reach[k];
+        let body = self.graph.params().body_height_m;
+        standing::stand(self.env, xy, z - r, z + r, body).map(|s| s.z)
+    }
+
+    /// `q` moved into node k's disc and put on the surface; node k's position if there is
+    /// no surface there.
+    fn place(&self, q: DVec2, k: usize) -> DVec3 {
+        let c = self.centres[k];
+        let d = q.distance(c);
+        let q = if d > self.rho[k] && d > 0.0 { c + (q - c) * (self.rho[k] / d) } else { q };
+        match self.surface(q, k) {
+            Some(z) if z >= self.pos[k].z - self.reach[k] - 1e-9 => DVec3::new(q.x, q.y, z),
+            _ => self.pos[k],
+        }
+    }
+}
+
+/// Points along `line` every `spacing` of arc length, its ends included (the last piece
+/// may be shorter).
+fn resample(line: &[DVec2], spacing: f64) -> Vec<DVec2> {
+    let Some(&first) = line.first() else { return Vec::new() };
+    let mut out = vec![first];
+    let mut carry = 0.0; // arc length since the last output point
+    for w in line.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = a.distance(b);
+        if !(len > 0.0) {
+            continue;
+        }
+        let mut t = spacing - carry;
+        while t <= len {
+            out.push(a.lerp(b, t / len));
+            t += spacing;
+        }
+        carry = len - (t - spacing);
+    }
+    if let Some(&last) = line.last() {
+        match out.last() {
+            // Drop a stub shorter than a tenth of the spacing: the goal replaces it.
+            Some(&p) if out.len() > 1 && p.distance(last) < spacing * 0.1 => {
+                let n = out.len();
+                out[n - 1] = last;
+            }
+            Some(&p) if p != last => out.push(last),
+            _ => {}
+        }
+    }
+    out
+}
+
+/// A Catmull-Rom spline through `keys` (uniform parameter, one unit per key), sampled
+/// `per` times per key interval, ends included.
+fn catmull_rom(keys: &[DVec2], per: usize) -> Vec<DVec2> {
+    let n = keys.len();
+    if n < 3 || keys.iter().any(|k| !k.is_finite()) {
+        return keys.to_vec();
+    }
+    // Phantom keys beyond the ends, so that the first and last intervals can be sampled.
+    let before = keys[0] * 2.0 - keys[1];
+    let after = keys[n - 1] * 2.0 - keys[n - 2];
+    let all: Vec<(f64, DVec2)> = std::iter::once((-1.0, before))
+        .chain(keys.iter().enumerate().map(|(i, &k)| (i as f64, k)))
+        .chain(std::iter::once((n as f64, after)))
+        .collect();
+    let axis = |f: fn(DVec2) -> f64| {
+        Spline::from_vec(
+            all.iter().map(|&(t, v)| Key::new(t, f(v), Interpolation::CatmullRom)).collect(),
+        )
+    };
+    let (sx, sy) = (axis(|v| v.x), axis(|v| v.y));
+    let mut out = Vec::with_capacity((n - 1) * per + 1);
+    for i in 0..n - 1 {
+        for j in 0..per {
+            let t = i as f64 + j as f64 / per as f64;
+            // `sample` returns None at the last key and outside the keys; t is finite and
+            // inside here, but keep the key itself as the answer in any such case.
+            match (sx.sample(t), sy.sample(t)) {
+                (Some(x), Some(y)) if x.is_finite() && y.is_finite() => out.push(DVec2::new(x, y)),
+                _ => out.push(keys[i]),
+            }
+        }
+    }
+    out.push(keys[n - 1]);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resample_spaces_points_evenly_with_both_ends() {
+        let line = [DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(1.0, 1.0)];
+        let r = resample(&line, 0.35);
+        assert_eq!(r[0], DVec2::ZERO);
+        assert_eq!(*r.last().unwrap(), DVec2::new(1.0, 1.0));
+        // Arc-length spacing: consecutive points (except the last) 0.35 apart along the line.
+        assert_eq!(r.len(), 7);
+        assert!((r[1].x - 0.35).abs() < 1e-12);
+        assert!((r[3] - DVec2::new(1.0, 0.05)).length() < 1e-12);
+        assert_eq!(resample(&[], 0.3), Vec::<DVec2>::new());
+        assert_eq!(resample(&[DVec2::ONE], 0.3), vec![DVec2::ONE]);
+    }
+
+    #[test]
+    fn catmull_rom_passes_through_its_keys_and_never_gives_nan() {
+        let keys: Vec<DVec2> = (0..6).map(|i| DVec2::new(i as f64, (i % 2) as f64)).collect();
+        let d = catmull_rom(&keys, 4);
+        assert_eq!(d.len(), 5 * 4 + 1);
+        for (i, k) in keys.iter().enumerate() {
+            assert!(d[i * 4].distance(*k) < 1e-9);
+        }
+        assert!(d.iter().all(|p| p.is_finite()));
+        let bad = [DVec2::ZERO, DVec2::NAN, DVec2::ONE];
+        assert_eq!(catmull_rom(&bad, 4).len(), 3);
+    }
+}

@@ -1,0 +1,202 @@
+//! Routes on maps of exactly known geometry, against their true shortest walkable paths,
+//! free widths, doors, stairs and ramps.
+
+mod common;
+
+use common::{corridor, l_corridor, stair_hall, stair_top_x, two_rooms, BoxWorld};
+use glam::{DVec2, DVec3};
+use pointenv::WalkSurface;
+use routegraph::{
+    plan_route, EdgeKind, Error, GraphParams, Plan, PlanOptions, Profile, RouteGraph,
+};
+
+fn graph(w: &BoxWorld) -> RouteGraph {
+    RouteGraph::build(w, &GraphParams::default()).expect("graph")
+}
+
+fn plan(w: &BoxWorld, g: &RouteGraph, a: DVec3, b: DVec3, p: &Profile) -> Result<Plan, Error> {
+    plan_route(w, g, a, b, p, &PlanOptions::default())
+}
+
+/// Length of the shortest path from `s` to `t` for a body of half-width `r` around one
+/// convex corner `c` that the path turns left around (counter-clockwise about `c`).
+fn around_corner(s: DVec2, c: DVec2, t: DVec2, r: f64) -> f64 {
+    let ang = |v: DVec2| v.y.atan2(v.x);
+    let (ds, dt) = (s.distance(c), t.distance(c));
+    let (bs, bt) = ((r / ds).acos(), (r / dt).acos());
+    let phi_s = ang(s - c) + bs;
+    let phi_t = ang(t - c) - bt;
+    let mut arc = phi_t - phi_s;
+    while arc < 0.0 {
+        arc += std::f64::consts::TAU;
+    }
+    (ds * ds - r * r).sqrt() + (dt * dt - r * r).sqrt() + r * arc
+}
+
+#[test]
+fn a_straight_corridor_is_walked_straight_along_its_middle() {
+    for width in [2.0, 1.2, 0.9] {
+        let w = corridor(20.0, width);
+        let g = graph(&w);
+        let (a, b) = (DVec3::new(1.0, width / 2.0, 0.0), DVec3::new(19.0, width / 2.0, 0.0));
+        let p = plan(&w, &g, a, b, &Profile::adult()).expect("route");
+        let truth = 18.0;
+        assert!((p.route.length_m - truth).abs() / truth < 0.03, "{width}: {}", p.route.length_m);
+        let s = p.summary();
+        let len = s.length_m.unwrap();
+        assert!((len - truth).abs() / truth < 0.01, "{width}: trajectory {len}");
+        // Free half-width: the corridor's, to 2 cm, along the trajectory; along the nodes
+        // too where the corridor is narrow (nodes move to the middle of narrow places).
+        let half = (width / 2.0).min(g.params().max_radius_m);
+        let m = s.min_clearance_m.unwrap();
+        assert!((m - half).abs() <= 0.02, "{width}: trajectory clearance {m} vs {half}");
+        if half < g.params().wide_m {
+            let r = p.route.min_clearance_m;
+            assert!((r - half).abs() <= 0.02, "{width}: route clearance {r} vs {half}");
+        }
+        assert_eq!((p.route.steps_up, p.route.steps_down), (0, 0));
+    }
+}
+
+#[test]
+fn an_l_corridor_route_is_within_a_few_percent_of_the_true_shortest_path() {
+    let width = 1.2;
+    let w = l_corridor(10.0, 10.0, width);
+    let g = graph(&w);
+    let (s, t) = (DVec2::new(1.0, 0.6), DVec2::new(9.4, 9.0));
+    let corner = DVec2::new(10.0 - width, width);
+    for profile in [Profile::adult(), Profile::wheelchair()] {
+        let r = profile.half_width_m;
+        let truth = around_corner(s, corner, t, r);
+        let p = plan(&w, &g, s.extend(0.0), t.extend(0.0), &profile).expect("route");
+        let route = p.route.length_m;
+        let traj = p.trajectory.length_m();
+        assert!(
+            route >= truth - 0.02 && route <= truth * 1.05,
+            "{}: route {route} vs {truth}",
+            profile.name
+        );
+        assert!(
+            traj >= truth - 0.05 && traj <= truth * 1.03,
+            "{}: trajectory {traj} vs {truth}",
+            profile.name
+        );
+        // The body never comes nearer the walls than its half-width.
+        let m = p.trajectory.min_clearance_m();
+        assert!(m >= r - 0.01, "{}: clearance {m}", profile.name);
+    }
+}
+
+#[test]
+fn a_door_narrower_than_the_body_blocks_it_and_a_wider_one_does_not() {
+    let (a, b) = (DVec3::new(1.5, 1.5, 0.0), DVec3::new(6.5, 1.5, 0.0));
+    // 0.75 m: the adult passes, the wheelchair (0.8 m) does not.
+    let w = two_rooms(0.75);
+    let g = graph(&w);
+    let walker = plan(&w, &g, a, b, &Profile::adult()).expect("adult through 0.75 m");
+    assert!(
+        (walker.route.min_clearance_m - 0.375).abs() <= 0.02,
+        "{}",
+        walker.route.min_clearance_m
+    );
+    match plan(&w, &g, a, b, &Profile::wheelchair()) {
+        Err(Error::NoRoute { start, goal, barrier, .. }) => {
+            assert_ne!(start.id, goal.id);
+            let barrier = barrier.expect("says what blocks");
+            assert!(barrier.contains("narrower"), "{barrier}");
+        }
+        other => panic!("wheelchair through a 0.75 m door: {other:?}"),
+    }
+    // 0.85 m: both pass, whatever the lattice's offset from the door.
+    for door in [0.85, 0.9] {
+        let w = two_rooms(door);
+        let g = graph(&w);
+        let chair = plan(&w, &g, a, b, &Profile::wheelchair()).expect("wheelchair through");
+        assert!((chair.route.min_clearance_m - door / 2.0).abs() <= 0.02);
+        assert!(chair.trajectory.min_clearance_m() >= 0.4 - 0.01);
+    }
+}
+
+#[test]
+fn a_walker_climbs_the_stair_tread_by_tread_and_a_wheelchair_takes_the_ramp() {
+    let (risers, riser) = (5, 0.15);
+    let w = stair_hall(risers, riser, Some(12.0));
+    let g = graph(&w);
+    let top = risers as f64 * riser;
+    let (a, b) = (DVec3::new(8.0, 0.6, 0.0), DVec3::new(stair_top_x(risers) + 1.0, 0.6, top));
+    let walker = plan(&w, &g, a, b, &Profile::adult()).expect("walker");
+    assert_eq!(walker.route.steps_up, risers, "a step edge per riser");
+    assert!(walker.route.max_step_m <= 0.2 + 0.01);
+    assert!((walker.route.rise_m - top).abs() < 1e-9);
+    // Tread by tread: each step edge rises one riser.
+    for &e in &walker.route.edges {
+        let e = &g.edges()[e as usize];
+        if e.kind == EdgeKind::Step {
+            assert!((e.step_m - riser).abs() < 0.01, "step {}", e.step_m);
+        }
+    }
+    let chair = plan(&w, &g, a, b, &Profile::wheelchair()).expect("wheelchair");
+    assert_eq!((chair.route.steps_up, chair.route.steps_down), (0, 0));
+    assert!(chair.route.edges.iter().all(|&e| g.edges()[e as usize].kind != EdgeKind::Step));
+    assert!(chair.route.max_grade <= 0.1);
+    assert!(chair.route.length_m > walker.route.length_m + 5.0, "the long way round");
+    // The walker's trajectory points are on the treads.
+    for p in &walker.trajectory.points {
+        let s = w.support(p.truncate(), p.z, 1e-6).expect("on a surface");
+        assert!((s.z - p.z).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn without_a_ramp_the_wheelchair_has_no_route_and_is_told_why() {
+    let w = stair_hall(5, 0.15, None);
+    let g = graph(&w);
+    let (a, b) = (DVec3::new(8.0, 0.6, 0.0), DVec3::new(12.0, 3.0, 0.75));
+    match plan(&w, &g, a, b, &Profile::wheelchair()) {
+        Err(e @ Error::NoRoute { .. }) => {
+            let msg = e.to_string();
+            assert!(msg.contains("5 steps"), "{msg}");
+            assert!(msg.contains("component #"), "{msg}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // Risers over the step limit stop the walker too.
+    let w = stair_hall(3, 0.25, None);
+    let g = graph(&w);
+    let b = DVec3::new(12.0, 3.0, 0.75);
+    assert!(matches!(plan(&w, &g, a, b, &Profile::adult()), Err(Error::NoRoute { .. })));
+}
+
+#[test]
+fn a_ramp_too_steep_for_the_profile_is_refused() {
+    // 1:8 is too steep for the wheelchair profile (1:10), not for a walker.
+    let w = stair_hall(4, 0.15, Some(8.0));
+    let g = graph(&w);
+    let (a, b) = (DVec3::new(1.0, 5.1, 0.0), DVec3::new(13.0, 5.1, 0.6));
+    let walker = plan(&w, &g, a, b, &Profile::adult()).expect("walker");
+    assert!(walker.route.max_grade > 0.11);
+    match plan(&w, &g, a, b, &Profile::wheelchair()) {
+        Err(Error::NoRoute { barrier: Some(b), .. }) => assert!(b.contains("steep"), "{b}"),
+        other => panic!("{other:?}"),
+    }
+    let gentle = plan(&w, &g, a, b, &Profile::adult().with_max_grade(0.1));
+    assert!(gentle.is_ok_and(|p| p.route.steps_up == 4), "took the stair instead");
+}
+
+#[test]
+fn a_narrowness_penalty_prefers_the_wide_way() {
+    // Two ways between the rooms: a 0.62 m gap straight ahead and a 0.75 m door further
+    // round. The plain walker takes the gap; the one who minds narrowness goes round.
+    let mut w = two_rooms(0.75);
+    w.blocks.retain(|b| !(b.min.x == 4.0 && b.min.y == 0.0)); // open the south part...
+    w.blocks.push(common::Block::new((4.0, 0.0, 0.0), (4.15, 0.19, 2.5)));
+    w.blocks.push(common::Block::new((4.0, 0.81, 0.0), (4.15, 1.125, 2.5)));
+    // ... leaving a 0.62 m gap (y 0.19–0.81) that the adult fits through.
+    let g = graph(&w);
+    let (a, b) = (DVec3::new(3.0, 0.5, 0.0), DVec3::new(5.0, 0.5, 0.0));
+    let plain = plan(&w, &g, a, b, &Profile::adult()).expect("plain");
+    let careful =
+        plan(&w, &g, a, b, &Profile::adult().with_narrow_penalty(0.45, 20.0)).expect("careful");
+    assert!(plain.route.min_clearance_m < careful.route.min_clearance_m);
+    assert!(careful.route.length_m > plain.route.length_m);
+}
