@@ -169,6 +169,7 @@ fn synth_office(points: usize, seed: u64, out: &Path) -> Result<()> {
     let spinner = stage_spinner("scanning the synthetic office");
     let (cloud, truth) = synth::office(points, seed)?;
     spinner.set_message("writing");
+    ensure_parent(out)?;
     io::write_cloud(out, &cloud, &WriteOptions::default())?;
     let truth_path = truth_path(out);
     let json = serde_json::to_string_pretty(&truth)?;
@@ -243,6 +244,7 @@ fn model(input: &CloudArgs, ply: Option<&Path>, json: bool) -> Result<()> {
     let mut seconds = loaded.seconds.clone();
     let graph = graph_of(&loaded, &mut seconds)?;
     if let Some(path) = ply {
+        ensure_parent(path)?;
         write_q(&loaded.model, path)?;
     }
     let mut summary =
@@ -276,6 +278,7 @@ fn route(
     let plan = plan_route(&loaded.model, &graph, start, goal, &cost, &PlanOptions::default());
     seconds.push(("route".to_string(), t.elapsed().as_secs_f64()));
     if let (Some(path), Ok(p)) = (svg, &plan) {
+        ensure_parent(path)?;
         routegraph::svg::write_plan(
             path,
             &loaded.model,
@@ -382,6 +385,7 @@ fn walk(
         plan_route(&loaded.model, &graph, start, goal, &Profile::adult(), &PlanOptions::default())?;
     seconds.push(("route".to_string(), t.elapsed().as_secs_f64()));
     if let Some(path) = svg {
+        ensure_parent(path)?;
         let (route, s0) = (Some(&plan.route), Some(&plan.trajectory));
         routegraph::svg::write_plan(path, &loaded.model, &graph, route, s0)?;
     }
@@ -391,6 +395,7 @@ fn walk(
     let walked = walker.walk(&loaded.model, &plan.trajectory.points, &options)?;
     spinner.finish_and_clear();
     if let Some(path) = bvh {
+        ensure_parent(path)?;
         dhm::bvh::write_bvh_file(
             walker.body().skeleton(),
             &walked.motion,
@@ -419,6 +424,17 @@ fn walk(
         );
     }
     Ok(())
+}
+
+/// Create the folder an output file goes into, so `--svg out/plan.svg` works on a fresh
+/// checkout.
+fn ensure_parent(path: &Path) -> Result<()> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()).into())
+        }
+        _ => Ok(()),
+    }
 }
 
 fn seconds_json(seconds: &[(String, f64)]) -> serde_json::Value {
