@@ -192,7 +192,14 @@ fn start_and_goal_on_one_node_and_the_json_summary() {
     let pts = json["trajectory"].as_array().expect("array");
     assert_eq!(pts[0].as_array().map(Vec::len), Some(3));
     // A failed query: the reason, and nulls for the figures.
-    let err = plan_route(&w, &g, a, DVec3::new(5.0, 0.75, 9.0), &Profile::adult(), &PlanOptions::default());
+    let err = plan_route(
+        &w,
+        &g,
+        a,
+        DVec3::new(5.0, 0.75, 9.0),
+        &Profile::adult(),
+        &PlanOptions::default(),
+    );
     let s = routegraph::RouteSummary::from_result("adult", &err);
     let json = serde_json::to_value(&s).expect("json");
     assert_eq!(json["reachable"], false);
