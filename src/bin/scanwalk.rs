@@ -65,13 +65,7 @@ enum Command {
     /// Plan a route and its target walking trajectory S^0 (the macro level).
     Route {
         #[command(flatten)]
-        input: CloudArgs,
-        /// Start: `X,Y,Z` in metres, or a place name from the truth file beside the cloud.
-        #[arg(long, allow_hyphen_values = true)]
-        from: String,
-        /// Goal: `X,Y,Z` in metres, or a place name.
-        #[arg(long, allow_hyphen_values = true)]
-        to: String,
+        trip: TripArgs,
         /// Who walks: adult or wheelchair.
         #[arg(long, default_value = "adult")]
         profile: String,
@@ -85,13 +79,7 @@ enum Command {
     /// Walk the digital human step by step along the route (the micro level, B1–B5).
     Walk {
         #[command(flatten)]
-        input: CloudArgs,
-        /// Start: `X,Y,Z` in metres, or a place name from the truth file beside the cloud.
-        #[arg(long, allow_hyphen_values = true)]
-        from: String,
-        /// Goal: `X,Y,Z` in metres, or a place name.
-        #[arg(long, allow_hyphen_values = true)]
-        to: String,
+        trip: TripArgs,
         /// Stature (m).
         #[arg(long, default_value_t = 1.70)]
         stature: f64,
@@ -132,6 +120,26 @@ struct CloudArgs {
     up: UpAxis,
 }
 
+/// A cloud and a start and goal on it.
+#[derive(clap::Args)]
+struct TripArgs {
+    #[command(flatten)]
+    input: CloudArgs,
+    /// Start: `X,Y,Z` in metres, or a place name from the truth file beside the cloud.
+    #[arg(long, allow_hyphen_values = true)]
+    from: String,
+    /// Goal: `X,Y,Z` in metres, or a place name.
+    #[arg(long, allow_hyphen_values = true)]
+    to: String,
+}
+
+impl TripArgs {
+    /// Start and goal as points.
+    fn endpoints(&self) -> Result<(DVec3, DVec3)> {
+        Ok((place(&self.input.cloud, &self.from)?, place(&self.input.cloud, &self.to)?))
+    }
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum BuildingKind {
     /// The two-storey office: rooms, corridor, doors of several widths, furniture, a stair,
@@ -146,12 +154,10 @@ fn main() -> ExitCode {
             synth_office(points, seed, &out)
         }
         Command::Model { input, ply, json } => model(&input, ply.as_deref(), json),
-        Command::Route { input, from, to, profile, json, svg } => {
-            route(&input, &from, &to, &profile, json, svg.as_deref())
-        }
-        Command::Walk { input, from, to, stature, sex, speed, max_turn_deg, bvh, svg, json } => {
+        Command::Route { trip, profile, json, svg } => route(&trip, &profile, json, svg.as_deref()),
+        Command::Walk { trip, stature, sex, speed, max_turn_deg, bvh, svg, json } => {
             let body = BodyArgs { stature, sex, speed, max_turn_deg };
-            walk(&input, &from, &to, &body, bvh.as_deref(), svg.as_deref(), json)
+            walk(&trip, &body, bvh.as_deref(), svg.as_deref(), json)
         }
     };
     match result {
@@ -259,19 +265,11 @@ fn model(input: &CloudArgs, ply: Option<&Path>, json: bool) -> Result<()> {
     Ok(())
 }
 
-fn route(
-    input: &CloudArgs,
-    from: &str,
-    to: &str,
-    profile: &str,
-    json: bool,
-    svg: Option<&Path>,
-) -> Result<()> {
+fn route(trip: &TripArgs, profile: &str, json: bool, svg: Option<&Path>) -> Result<()> {
     let cost = Profile::preset(profile)
         .ok_or_else(|| format!("unknown profile `{profile}` (use adult or wheelchair)"))?;
-    let start = place(&input.cloud, from)?;
-    let goal = place(&input.cloud, to)?;
-    let loaded = load(input)?;
+    let (start, goal) = trip.endpoints()?;
+    let loaded = load(&trip.input)?;
     let mut seconds = loaded.seconds.clone();
     let graph = graph_of(&loaded, &mut seconds)?;
     let t = Instant::now();
@@ -355,9 +353,7 @@ struct BodyArgs {
 }
 
 fn walk(
-    input: &CloudArgs,
-    from: &str,
-    to: &str,
+    trip: &TripArgs,
     who: &BodyArgs,
     bvh: Option<&Path>,
     svg: Option<&Path>,
@@ -375,9 +371,8 @@ fn walk(
         return Err(format!("--max-turn-deg {} must be in (0, 180]", who.max_turn_deg).into());
     }
     let body = Body::new(who.stature, sex, None)?;
-    let start = place(&input.cloud, from)?;
-    let goal = place(&input.cloud, to)?;
-    let loaded = load(input)?;
+    let (start, goal) = trip.endpoints()?;
+    let loaded = load(&trip.input)?;
     let mut seconds = loaded.seconds.clone();
     let graph = graph_of(&loaded, &mut seconds)?;
     let t = Instant::now();
