@@ -2,23 +2,32 @@
 //! traits only.
 //!
 //! 1. **Nodes.** The walk surfaces are sampled on a square lattice
-//!    ([`WalkSurface::surface_samples`]). A sample is dropped when another surface lies
-//!    less than body height above it (under a table), or when it is a bridged guess and a
-//!    scanned surface lies less than body height above or below (a stair tread that the
-//!    scan model continued over or under its neighbours). Each node's cylinder radius is
-//!    the clearance there; a narrow node moves, within its lattice cell, to where the
-//!    clearance is largest, so that doors and gaps are measured at their middle.
+//!    ([`WalkSurface::surface_samples`], every [`GraphParams::spacing_m`]). Where one
+//!    column holds several surfaces less than body height apart, only one can be stood on:
+//!    a scanned surface beats a bridged guess, between guesses the one with scanned
+//!    evidence nearest wins, between scanned ones the upper (the floor under a table is
+//!    dropped; so is a stair tread that the scan model continued over or under its
+//!    neighbours). A region the lattice missed altogether (a tread whose scanned part lies
+//!    between lattice points) is sampled finer until it has nodes. Each node's cylinder
+//!    radius is the clearance there; a narrow node moves, within its lattice cell, up the
+//!    clearance to the middle of its passage, so that doors are measured at their middle.
 //! 2. **Gradients.** Each node's surface gradient is fitted over its neighbours on the same
 //!    region.
-//! 3. **Edges.** Nodes within [`GraphParams::link_radius`] of each other (a 16-neighbour
-//!    lattice: the straight, diagonal and knight's-move neighbours) are joined when the
-//!    level change between them that the slope of their surfaces does not explain is at
-//!    most [`GraphParams::max_step_m`], the straight way between them is free of
-//!    obstacles, and a surface lies under their midpoint, unless the surfaces on both
-//!    sides continue into each other without a step (then the edge bridges a strip the
-//!    scan missed, and is marked [`Edge::over_gap`]).
-//! 4. **Margins and components.** Each node's distance to the edge of its level surface,
-//!    and the connected components.
+//! 3. **Edges.** Nodes within [`GraphParams::link_radius`] of each other (the straight,
+//!    diagonal and knight's-move lattice neighbours) are joined when the level change
+//!    between them that the slope of their surfaces does not explain is at most
+//!    [`GraphParams::max_step_m`] (a step if at least [`GraphParams::step_min_m`]), and
+//!    the straight way between them is free of obstacles: its free half-width is the least
+//!    clearance at its ends and, where an obstacle could come nearer, at its middle. A
+//!    surface must lie under the middle, unless the surfaces on both sides continue into
+//!    each other without a step: then the edge crosses a strip the scan missed, and is
+//!    marked [`Edge::over_gap`].
+//! 4. **Gaps.** Parts that no way without steps joins are joined across longer strips the
+//!    scan missed (a blind spot under a scanner), up to [`GraphParams::max_gap_m`], where
+//!    nothing was seen below the strip (a hole would show the floor under it).
+//! 5. **Margins, components, landmarks.** Each node's distance to the edge of its level
+//!    surface (the trajectory keeps within it); the connected components; and the
+//!    landmark distances that sharpen the search's heuristic.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -278,14 +287,17 @@ impl RouteGraph {
             stats: GraphStats::default(),
         };
         margins(&mut graph, &lattice);
+        clock.lap(&mut stats, "margins");
         components(&mut graph);
+        clock.lap(&mut stats, "components");
         graph.landmarks = Landmarks::build(&graph, params.landmarks);
+        clock.lap(&mut stats, "landmarks");
         stats.nodes = graph.nodes.len();
         stats.edges = graph.edges.len();
         stats.step_edges = graph.edges.iter().filter(|e| e.kind == EdgeKind::Step).count();
         stats.sloped_edges = graph.edges.iter().filter(|e| e.kind == EdgeKind::Sloped).count();
         stats.components = graph.components.len();
-        clock.lap(&mut stats, "finish");
+        clock.lap(&mut stats, "stats");
         graph.stats = stats;
         Ok(graph)
     }

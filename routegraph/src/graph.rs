@@ -135,7 +135,8 @@ pub struct GraphStats {
     /// Connected components.
     pub components: usize,
     /// Seconds per stage: `nodes`, `missing` (nodes for regions the lattice missed),
-    /// `gradients`, `edges`, `gaps` (edges over missed strips), `finish`.
+    /// `gradients`, `edges`, `gaps` (edges over missed strips), `margins`, `components`,
+    /// `landmarks`, `stats`.
     pub seconds: Vec<(String, f64)>,
 }
 

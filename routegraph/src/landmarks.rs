@@ -61,10 +61,21 @@ impl Landmarks {
         }
         picks.truncate(count);
         let n = g.nodes.len();
+        // Compact adjacency for the searches: (neighbour, length, is a step) per half-edge.
+        let half: Vec<(NodeId, f64, bool)> = g
+            .adj
+            .iter()
+            .map(|&(m, e)| {
+                let e = &g.edges[e as usize];
+                (m, e.length_m, e.kind == EdgeKind::Step)
+            })
+            .collect();
         let jobs: Vec<(NodeId, bool)> =
             picks.iter().flat_map(|&l| [(l, false), (l, true)]).collect();
-        let rows: Vec<Vec<f64>> =
-            jobs.par_iter().map(|&(l, level)| lengths_from(g, l, level)).collect();
+        let rows: Vec<Vec<f64>> = jobs
+            .par_iter()
+            .map(|&(l, level)| lengths_from(&g.adj_start, &half, l, level))
+            .collect();
         let count = picks.len();
         let mut dist = vec![f64::INFINITY; n * count];
         let mut level = vec![f64::INFINITY; n * count];
@@ -111,10 +122,15 @@ impl Landmarks {
     }
 }
 
-/// Shortest lengths from `s` over every edge, or every edge but the steps (Dijkstra).
-fn lengths_from(g: &RouteGraph, s: NodeId, level: bool) -> Vec<f64> {
-    let mut dist = vec![f64::INFINITY; g.nodes.len()];
+/// Shortest lengths from `s` over every edge, or every edge but the steps (Dijkstra), on
+/// the compact adjacency `half` (half-edges of node v in `start[v]..start[v + 1]`).
+fn lengths_from(start: &[u32], half: &[(NodeId, f64, bool)], s: NodeId, level: bool) -> Vec<f64> {
+    let n = start.len().saturating_sub(1);
+    let mut dist = vec![f64::INFINITY; n];
     let mut heap = BinaryHeap::new();
+    if (s as usize) >= n {
+        return dist;
+    }
     dist[s as usize] = 0.0;
     heap.push(Reverse((0f64.to_bits(), s)));
     while let Some(Reverse((d, v))) = heap.pop() {
@@ -122,12 +138,12 @@ fn lengths_from(g: &RouteGraph, s: NodeId, level: bool) -> Vec<f64> {
         if d > dist[v as usize] {
             continue;
         }
-        for &(m, e) in g.half_edges(v) {
-            let edge = &g.edges[e as usize];
-            if level && edge.kind == EdgeKind::Step {
+        let range = start[v as usize] as usize..start[v as usize + 1] as usize;
+        for &(m, len, step) in &half[range] {
+            if level && step {
                 continue;
             }
-            let nd = d + edge.length_m;
+            let nd = d + len;
             if nd < dist[m as usize] {
                 dist[m as usize] = nd;
                 heap.push(Reverse((nd.to_bits(), m)));

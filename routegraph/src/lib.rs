@@ -7,9 +7,11 @@
 //!   ([`build`] tells how). Stairs become chains of tread-to-tread step edges, ramps sloped
 //!   edges. It sees the environment only through the [`WalkSurface`] and [`ObstacleQuery`]
 //!   traits, so a mesh or BIM map can drive it as well as a scanned [`EnvironmentModel`].
-//! * [`RouteGraph::route`] snaps start and goal onto the graph and runs A* under a
-//!   [`RouteCost`]: a body [`Profile`] ([`Profile::adult`], [`Profile::wheelchair`]: no
-//!   steps, 0.4 m half-width, slopes up to 1:10) or a cost model of your own.
+//! * [`RouteGraph::route`] snaps start and goal onto the graph and runs A* (with landmark
+//!   lower bounds) under a [`RouteCost`]: a body [`Profile`] ([`Profile::adult`],
+//!   [`Profile::wheelchair`]: no steps, 0.4 m half-width, slopes up to 1:10) or a cost
+//!   model of your own. When there is no way, the error names the parts start and goal
+//!   are in, and what blocks the way between them (narrow places, steps, slopes).
 //! * [`Trajectory::from_route`] pulls the route taut inside the cylinders, smooths it and
 //!   resamples it every 0.35 m on the walk surfaces: S^0, for the walker.
 //! * [`plan_route`] does both; [`RouteSummary`] is the JSON of the result;

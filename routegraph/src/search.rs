@@ -6,9 +6,9 @@ use std::collections::{BinaryHeap, VecDeque};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-use crate::cost::{RouteCost, ShortestLength};
+use crate::cost::RouteCost;
 use crate::error::{Endpoint, Error, Result};
-use crate::graph::{EdgeId, EdgeKind, NodeId, RouteGraph};
+use crate::graph::{Edge, EdgeId, EdgeKind, Node, NodeId, RouteGraph};
 
 /// Options of a route search.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -145,6 +145,45 @@ pub(crate) fn astar<C: RouteCost + ?Sized>(
     nodes.reverse();
     edges.reverse();
     Some((dist[t as usize], nodes, edges))
+}
+
+/// A cost model's costs, with what it refuses allowed at a high price: the search for
+/// the way with the fewest barriers.
+struct Relaxed<'a, C: ?Sized> {
+    graph: &'a RouteGraph,
+    cost: &'a C,
+}
+
+/// What passing one barrier costs in the relaxed search, in metres.
+const BARRIER_COST_M: f64 = 1000.0;
+
+impl<C: RouteCost + ?Sized> RouteCost for Relaxed<'_, C> {
+    fn name(&self) -> &str {
+        "relaxed"
+    }
+    fn node_ok(&self, _node: &Node) -> bool {
+        true
+    }
+    fn edge_cost(&self, edge: &Edge, rise_m: f64) -> Option<f64> {
+        // A narrow place costs the more the narrower it is, so that the way found passes
+        // a door at its middle and reports its true width.
+        let w = self.cost.half_width_m().max(0.0);
+        let barrier = |clearance: f64| BARRIER_COST_M * (1.0 + (w - clearance).max(0.0));
+        let k = self.cost.min_cost_per_m().max(0.0);
+        let mut c = match self.cost.edge_cost(edge, rise_m) {
+            Some(c) if c >= 0.0 && c.is_finite() => c,
+            _ => k * edge.length_m + barrier(edge.clearance_m),
+        };
+        for v in [edge.a, edge.b] {
+            if let Some(n) = self.graph.node(v).filter(|n| !self.cost.node_ok(n)) {
+                c += barrier(n.radius_m);
+            }
+        }
+        Some(c)
+    }
+    fn min_cost_per_m(&self) -> f64 {
+        self.cost.min_cost_per_m()
+    }
 }
 
 impl RouteGraph {
@@ -393,9 +432,11 @@ impl RouteGraph {
         label
     }
 
-    /// What `cost` cannot pass on the shortest way through the graph from `s` to `t`.
+    /// What `cost` cannot pass on the way from `s` to `t` that has the fewest such
+    /// places (each costs as much as a long walk round).
     fn barrier<C: RouteCost + ?Sized>(&self, s: NodeId, t: NodeId, cost: &C) -> Option<String> {
-        let (_, nodes, edges) = astar(self, s, t, &ShortestLength)?;
+        let relaxed = Relaxed { graph: self, cost };
+        let (_, nodes, edges) = astar(self, s, t, &relaxed)?;
         let w = cost.half_width_m();
         let mut narrow: Option<(f64, DVec3)> = None;
         let mut n_narrow = 0;
@@ -456,7 +497,7 @@ impl RouteGraph {
         }
         (!parts.is_empty()).then(|| {
             format!(
-                "the graph joins them, but its shortest way between them ({:.1} m) has {}",
+                "the graph joins them, but its least blocked way between them ({:.1} m) has {}",
                 self.path_length(&edges),
                 parts.join(", ")
             )

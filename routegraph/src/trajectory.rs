@@ -4,7 +4,7 @@
 //! 1. Each route node's disc is its cylinder shrunk by the body's half-width, and kept
 //!    within the node's margin to the edge of its level surface (so the line does not cut
 //!    across a step it does not walk, or off a platform).
-//! 2. The string is pulled taut through the chain of discs ([`crate::funnel`]): corners
+//! 2. The string is pulled taut through the chain of discs (a funnel algorithm): corners
 //!    are cut where the clearance allows.
 //! 3. The taut line is resampled, smoothed by a Catmull-Rom spline through the samples,
 //!    and resampled again at a regular spacing.
@@ -289,7 +289,9 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
     fn place(&self, q: DVec2, k: usize) -> DVec3 {
         let c = self.centres[k];
         let d = q.distance(c);
-        let q = if d > self.rho[k] && d > 0.0 { c + (q - c) * (self.rho[k] / d) } else { q };
+        // Just inside, so that rounding cannot put the point on the far side of the edge.
+        let rho = self.rho[k] * (1.0 - 1e-9);
+        let q = if d > rho && d > 0.0 { c + (q - c) * (rho / d) } else { q };
         match self.surface(q, k) {
             Some(z) if z >= self.pos[k].z - self.reach[k] - 1e-9 => DVec3::new(q.x, q.y, z),
             _ => self.pos[k],

@@ -169,16 +169,20 @@ fn without_a_ramp_the_wheelchair_has_no_route_and_is_told_why() {
 
 #[test]
 fn a_ramp_too_steep_for_the_profile_is_refused() {
-    // 1:8 is too steep for the wheelchair profile (1:10), not for a walker.
-    let w = stair_hall(4, 0.15, Some(8.0));
+    // 1:8 is too steep for the wheelchair profile (1:10), not for a walker. The stair's
+    // 0.3 m risers are no way at all.
+    let w = stair_hall(2, 0.3, Some(8.0));
     let g = graph(&w);
     let (a, b) = (DVec3::new(1.0, 5.1, 0.0), DVec3::new(13.0, 5.1, 0.6));
     let walker = plan(&w, &g, a, b, &Profile::adult()).expect("walker");
-    assert!(walker.route.max_grade > 0.11);
+    assert!(walker.route.max_grade > 0.11 && walker.route.steps_up == 0);
     match plan(&w, &g, a, b, &Profile::wheelchair()) {
-        Err(Error::NoRoute { barrier: Some(b), .. }) => assert!(b.contains("steep"), "{b}"),
+        Err(Error::NoRoute { barrier: Some(b), .. }) => assert!(b.contains("too steep"), "{b}"),
         other => panic!("{other:?}"),
     }
+    // With a stair of 0.15 m risers beside the ramp, a walker who minds slopes takes it.
+    let w = stair_hall(4, 0.15, Some(8.0));
+    let g = graph(&w);
     let gentle = plan(&w, &g, a, b, &Profile::adult().with_max_grade(0.1));
     assert!(gentle.is_ok_and(|p| p.route.steps_up == 4), "took the stair instead");
 }
