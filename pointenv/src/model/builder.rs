@@ -213,7 +213,7 @@ impl EnvironmentBuilder {
         for _ in 0..3 {
             grow::refine(&columns, &grid, &layers, &mut grown, &mut owner, &gp, &q);
         }
-        let owner = owner; // final: a region emptied by refining keeps its id, with no layer
+        // A region emptied by refining keeps its id, with no layer; later stages skip it.
         let coarse = SurfaceHeights {
             coarse: CoarseHeights::build(&columns, &layers, (0.5 / grid.size).ceil() as u64),
             fine: CoarseHeights::build(&columns, &layers, 2),

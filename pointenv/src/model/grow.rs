@@ -92,7 +92,7 @@ pub(crate) fn grow(
             continue;
         }
         let id = regions.len() as u32;
-        let seed_point = layer_point(q, cols, grid, layers, seed);
+        let seed_point = layer_point(cols, grid, layers, seed);
         let mut fit = PlaneFit::new(seed_point);
         let mut plane = fit.plane();
         let mut next_refit = 16.0;
@@ -187,10 +187,10 @@ fn add_layer(fit: &mut PlaneFit, q: &[DVec3], layers: &Layers, l: usize) {
     }
 }
 
-fn layer_point(q: &[DVec3], cols: &Columns, grid: &VoxelGrid, layers: &Layers, l: usize) -> DVec3 {
+/// The centre of a layer: its column's centre at its height.
+fn layer_point(cols: &Columns, grid: &VoxelGrid, layers: &Layers, l: usize) -> DVec3 {
     let (ix, iy) = layers.column_xy(cols, l);
     let c = grid.column_centre(ix, iy);
-    let _ = q;
     DVec3::new(c.x, c.y, layers.layers[l].z)
 }
 
