@@ -196,14 +196,7 @@ impl LegChain {
         side: Side,
     ) -> LegChain {
         let leg = LegDofs::of(side);
-        let dofs = [
-            leg.hip_flexion,
-            leg.hip_abduction,
-            leg.hip_rotation,
-            leg.knee_flexion,
-            leg.ankle_dorsiflexion,
-            leg.ankle_inversion,
-        ];
+        let dofs = leg.chain();
         let mut pivots = [DVec3::ZERO; 6];
         let mut axes = [DVec3::ZERO; 6];
         let mut signs = [0.0; 6];

@@ -535,6 +535,19 @@ impl LegDofs {
         }
     }
 
+    /// The six DOFs of the leg chain that IK and the stance splines move: hip flexion,
+    /// abduction, rotation, knee, ankle dorsiflexion and inversion (the toe excluded).
+    pub const fn chain(&self) -> [Dof; 6] {
+        [
+            self.hip_flexion,
+            self.hip_abduction,
+            self.hip_rotation,
+            self.knee_flexion,
+            self.ankle_dorsiflexion,
+            self.ankle_inversion,
+        ]
+    }
+
     /// The seven DOFs in index order (hip flexion, abduction, rotation, knee, ankle ×2, toe).
     pub const fn all(&self) -> [Dof; 7] {
         [

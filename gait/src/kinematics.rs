@@ -206,15 +206,7 @@ pub(crate) fn stance_turn_rotation(stance: Side, turn: f64) -> f64 {
 
 /// The stance leg's DOFs that B4 splines: hip 3, knee, ankle 2.
 pub(crate) fn stance_dofs(stance: Side) -> [Dof; 6] {
-    let l = LegDofs::of(stance);
-    [
-        l.hip_flexion,
-        l.hip_abduction,
-        l.hip_rotation,
-        l.knee_flexion,
-        l.ankle_dorsiflexion,
-        l.ankle_inversion,
-    ]
+    LegDofs::of(stance).chain()
 }
 
 #[cfg(test)]

@@ -244,14 +244,7 @@ impl<'a> Ctx<'a> {
             None => DVec3::ZERO,
         };
         let l = LegDofs::of(side);
-        let chain_dofs = [
-            l.hip_flexion,
-            l.hip_abduction,
-            l.hip_rotation,
-            l.knee_flexion,
-            l.ankle_dorsiflexion,
-            l.ankle_inversion,
-        ];
+        let chain_dofs = l.chain();
         let n_dofs = if cfg.include_ankle { 6 } else { 4 };
         let o = LegDofs::of(other);
         let other_hip = [o.hip_flexion, o.hip_abduction, o.hip_rotation];

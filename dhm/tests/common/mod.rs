@@ -24,15 +24,7 @@ pub fn heel(s: &Skeleton, p: &Pose, side: Side) -> DVec3 {
 
 /// The six CCD chain DOFs of a leg.
 pub fn chain(side: Side) -> [Dof; 6] {
-    let l = LegDofs::of(side);
-    [
-        l.hip_flexion,
-        l.hip_abduction,
-        l.hip_rotation,
-        l.knee_flexion,
-        l.ankle_dorsiflexion,
-        l.ankle_inversion,
-    ]
+    LegDofs::of(side).chain()
 }
 
 /// Maps `u ∈ [0, 1]` into the limits of `dof`, optionally narrowed to `range` (degrees).
