@@ -17,5 +17,8 @@ pub use gait;
 pub use pointenv;
 pub use routegraph;
 
+pub mod evaluation_report;
 pub mod plan;
 pub mod report;
+pub mod scenario;
+pub mod stick;

@@ -1,4 +1,5 @@
-//! Plan-view pictures (PNG): walk surfaces coloured by region, obstacles dark.
+//! Plan-view pictures (PNG): walk surfaces coloured by region, obstacles dark, and the
+//! drawing primitives reports mark routes, footprints and findings with.
 
 use std::path::Path;
 
@@ -67,14 +68,7 @@ impl Plan {
         }
         let margin = DVec2::splat(0.5);
         let (lo, hi) = (lo - margin, hi + margin);
-        let size = ((hi - lo) / pixel).ceil();
-        let ok = pixel > 0.0 && size.is_finite() && size.x >= 1.0 && size.y >= 1.0;
-        let (width, height) = if ok { (size.x as usize, size.y as usize) } else { (0, 0) };
-        if !ok || width > MAX_SIDE || height > MAX_SIDE {
-            return Err(PlanError::Size { width, height, pixel });
-        }
-        let mut plan =
-            Self { origin: lo, pixel, width, height, rgb: vec![255; width * height * 3] };
+        let mut plan = Self::canvas(lo, hi, pixel)?;
         // Everything scanned, faint; then walk surfaces by region; obstacles on top.
         for p in model.q().iter().filter(|p| in_level(p.z)) {
             plan.dot(p.truncate(), [225, 225, 225]);
@@ -91,6 +85,18 @@ impl Plan {
             }
         }
         Ok(plan)
+    }
+
+    /// A white canvas over the window `lo..hi` (m), `pixel` metres a pixel: for side views
+    /// and other pictures that are not of the model.
+    pub fn canvas(lo: DVec2, hi: DVec2, pixel: f64) -> Result<Self, PlanError> {
+        let size = ((hi - lo) / pixel).ceil();
+        let ok = pixel > 0.0 && size.is_finite() && size.x >= 1.0 && size.y >= 1.0;
+        let (width, height) = if ok { (size.x as usize, size.y as usize) } else { (0, 0) };
+        if !ok || width > MAX_SIDE || height > MAX_SIDE {
+            return Err(PlanError::Size { width, height, pixel });
+        }
+        Ok(Self { origin: lo, pixel, width, height, rgb: vec![255; width * height * 3] })
     }
 
     fn pixel_of(&self, p: DVec2) -> Option<(usize, usize)> {
@@ -131,6 +137,82 @@ impl Plan {
         }
     }
 
+    /// Draw a line `width` pixels wide.
+    pub fn thick_line(&mut self, a: DVec2, b: DVec2, width: f64, rgb: [u8; 3]) {
+        let n = (a.distance(b) / self.pixel).ceil().max(1.0) as usize;
+        for k in 0..=n {
+            self.disc(a.lerp(b, k as f64 / n as f64), width * self.pixel / 2.0, rgb);
+        }
+    }
+
+    /// Fill the disc of `radius` metres around `c`.
+    pub fn disc(&mut self, c: DVec2, radius: f64, rgb: [u8; 3]) {
+        let r = (radius / self.pixel).ceil() as i64;
+        for i in -r..=r {
+            for j in -r..=r {
+                let d = DVec2::new(i as f64, j as f64) * self.pixel;
+                if d.length() <= radius.max(self.pixel * 0.5) {
+                    self.dot(c + d, rgb);
+                }
+            }
+        }
+    }
+
+    /// Draw the circle of `radius` metres around `c`, `width` pixels wide.
+    pub fn ring(&mut self, c: DVec2, radius: f64, width: f64, rgb: [u8; 3]) {
+        let n = (std::f64::consts::TAU * radius / self.pixel).ceil().max(8.0) as usize;
+        let at = |k: usize| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            c + DVec2::new(a.cos(), a.sin()) * radius
+        };
+        for k in 0..n {
+            self.thick_line(at(k), at(k + 1), width, rgb);
+        }
+    }
+
+    /// Write a number with its top-left corner at `at`, `scale` pixels a font pixel, on a
+    /// white box so it stays legible over the drawing.
+    pub fn number(&mut self, at: DVec2, n: usize, scale: usize, rgb: [u8; 3]) {
+        let digits: Vec<usize> = n.to_string().bytes().map(|b| (b - b'0') as usize).collect();
+        let Some((x0, y0)) = self.pixel_of(at) else { return };
+        let (w, h) = (digits.len() * 4 * scale + scale, 7 * scale);
+        for y in 0..h {
+            for x in 0..w {
+                self.put(x0 + x, y0 + y, [255, 255, 255]);
+            }
+        }
+        for (k, &d) in digits.iter().enumerate() {
+            for (row, bits) in DIGITS[d].iter().enumerate() {
+                for col in 0..3 {
+                    if bits & (0b100 >> col) != 0 {
+                        for dy in 0..scale {
+                            for dx in 0..scale {
+                                let x = x0 + scale + (k * 4 + col) * scale + dx;
+                                self.put(x, y0 + (row + 1) * scale + dy, rgb);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    fn put(&mut self, x: usize, y: usize, rgb: [u8; 3]) {
+        if x < self.width && y < self.height {
+            let i = (y * self.width + x) * 3;
+            self.rgb[i..i + 3].copy_from_slice(&rgb);
+        }
+    }
+
+    /// Blend the whole picture towards white by `amount` (0 keeps it, 1 blanks it), so
+    /// marks drawn afterwards stand out.
+    pub fn fade(&mut self, amount: f64) {
+        let k = amount.clamp(0.0, 1.0);
+        for c in &mut self.rgb {
+            *c = (*c as f64 + (255.0 - *c as f64) * k).round() as u8;
+        }
+    }
+
     /// Picture size in pixels.
     pub fn size(&self) -> (usize, usize) {
         (self.width, self.height)
@@ -149,6 +231,20 @@ impl Plan {
         w.finish().map_err(|e| err(e.to_string()))
     }
 }
+
+/// Digits 0–9 as 3 × 5 bitmaps, one row a byte, high bit left.
+const DIGITS: [[u8; 5]; 10] = [
+    [0b111, 0b101, 0b101, 0b101, 0b111],
+    [0b010, 0b110, 0b010, 0b010, 0b111],
+    [0b111, 0b001, 0b111, 0b100, 0b111],
+    [0b111, 0b001, 0b011, 0b001, 0b111],
+    [0b101, 0b101, 0b111, 0b001, 0b001],
+    [0b111, 0b100, 0b111, 0b001, 0b111],
+    [0b111, 0b100, 0b111, 0b101, 0b111],
+    [0b111, 0b001, 0b010, 0b010, 0b010],
+    [0b111, 0b101, 0b111, 0b101, 0b111],
+    [0b111, 0b101, 0b111, 0b001, 0b111],
+];
 
 /// A distinct, bright colour per region (golden-angle hues).
 pub fn region_colour(id: u32) -> [u8; 3] {

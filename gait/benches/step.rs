@@ -3,12 +3,13 @@
 //! posture by CCD-IK) alone, in steady straight walking and in a 30° turn, on a floor of
 //! points on a 2 cm grid and on an environment model built from a scanned-like flat floor.
 //!
-//! Run: `CARGO_TARGET_DIR=/work/target-gait cargo bench -p gait --bench step`.
+//! Run: `CARGO_TARGET_DIR=/work/target-b cargo bench -p gait --bench step`.
 
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use dhm::{Body, Sex, Side};
+use gait::testing::ProfileSurface;
 use gait::{MostPoints, StepOutcome, WalkOptions, WalkState, Walker};
 use glam::{DVec2, DVec3};
 use pointenv::{
@@ -114,6 +115,45 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
     }
+
+    // Issue 7: a stair step (up and down, 0.17 m risers, 0.28 m goings) against a flat step,
+    // all on the exact analytic surfaces of `gait::testing`, in one group.
+    let mut g = c.benchmark_group("step/stair_vs_flat");
+    let flat = ProfileSurface::flat();
+    let stair = ProfileSurface::stair(0.17, 0.28, 8);
+    let (top_x, top_z) = stair.top();
+    let cases: [(&str, &ProfileSurface, DVec3, DVec3, f64); 3] = [
+        ("flat", &flat, DVec3::new(-2.0, 0.0, 0.0), DVec3::new(6.0, 0.0, 0.0), 0.0),
+        ("stair_up", &stair, DVec3::new(-1.5, 0.0, 0.0), DVec3::new(top_x + 1.5, 0.0, top_z), 0.0),
+        (
+            "stair_down",
+            &stair,
+            DVec3::new(top_x + 1.5, 0.0, top_z),
+            DVec3::new(-1.5, 0.0, 0.0),
+            std::f64::consts::PI,
+        ),
+    ];
+    for (name, surface, from, to, heading) in cases {
+        // walk until the next step is a stair step (or 4 steps on the flat)
+        let mut state = walker.start(surface, from, heading, Side::Right, &opts).expect("start");
+        for _ in 0..12 {
+            let search = walker.foothold(surface, &rule, &state, to, 1.0, &opts).expect("b2");
+            if name != "flat" && search.stair.is_some() && state.steps >= 2 {
+                break;
+            }
+            if name == "flat" && state.steps >= 4 {
+                break;
+            }
+            match walker.step(surface, &rule, &state, to, &opts).expect("step") {
+                StepOutcome::Stepped(s) => state = walker.advance(&state, &s),
+                StepOutcome::Stopped(r) => panic!("{name}: stopped: {r:?}"),
+            }
+        }
+        g.bench_function(format!("b2_b5_100_frames/{name}"), |b| {
+            b.iter(|| walker.step(surface, &rule, black_box(&state), to, &opts))
+        });
+    }
+    g.finish();
 }
 
 criterion_group!(benches, bench);

@@ -32,6 +32,13 @@ use crate::kinematics::{leg_points_of, pin_foot_yaw, place_stance, stance_dofs, 
 use crate::profile::{GaitProfile, ANKLE_KEY_PHASES, FRAMES_PER_STEP};
 use crate::source::{Channel, Keyframe, CHANNEL_COUNT};
 use crate::spline::{smoothstep, CubicSpline};
+use crate::terrain::RISER_MIN;
+
+/// Over a step down a riser the swing ankle's horizontal path ends at this phase: the
+/// foot is over its tread for the last 15 % of the step (≈ 0.1 s) and comes straight down
+/// onto it (stair descent: the foot is placed from above, forefoot first, McFadyen & Winter
+/// 1988).
+const DESCENT_ARRIVAL: f64 = 0.85;
 
 /// Everything B4 hands to B5.
 #[derive(Debug, Clone)]
@@ -48,6 +55,9 @@ pub(crate) struct StepCurves {
     pub offset_start: [f64; CHANNEL_COUNT],
     /// F_t − key(1) per channel.
     pub offset_end: [f64; CHANNEL_COUNT],
+    /// Over a stair: the swing foot's pitch in F_t, which the foot turns to over late swing
+    /// (see `motion`); `None` on the level.
+    pub landing_pitch: Option<f64>,
 }
 
 /// The pelvis channels of a pose: (tilt, obliquity, rotation relative to `heading`).
@@ -95,6 +105,34 @@ pub(crate) struct StepInput<'a> {
     pub target_floor: f64,
     /// How the swing ankle advances horizontally.
     pub swing_path: SwingPath,
+    /// The ground under the swing foot's path, for a step over a riser (stair); `None` on
+    /// level floors and slopes (the floor then runs linearly from g_0 to g_1).
+    pub ground: Option<&'a SwingGround>,
+}
+
+/// The ground under the swing foot over a stair step, sampled along its horizontal path.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct SwingGround {
+    /// `under[j]`: the highest ground under the foot (heel to toe tip) with the ankle at
+    /// progress u = j / (n − 1) of its horizontal path, m.
+    pub under: Vec<f64>,
+    /// Added to the keyframes' ankle heights over the stair: the stair clearance plus any
+    /// raise a first try of the step found missing, m.
+    pub lift: f64,
+}
+
+impl SwingGround {
+    /// The highest ground under the foot for progress in [u0, u1].
+    pub fn max_over(&self, u0: f64, u1: f64) -> f64 {
+        let n = self.under.len();
+        if n == 0 {
+            return f64::NEG_INFINITY;
+        }
+        let last = (n - 1) as f64;
+        let j0 = (u0.clamp(0.0, 1.0) * last).floor() as usize;
+        let j1 = ((u1.clamp(0.0, 1.0) * last).ceil() as usize).min(n - 1);
+        self.under[j0..=j1].iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    }
 }
 
 /// How the swing ankle advances horizontally from x_as to x_at over a step.
@@ -200,11 +238,38 @@ pub(crate) fn step_curves(input: &StepInput<'_>) -> Result<StepCurves> {
         }
     };
     let heights = input.profile.ankle_heights(sw);
+    // Down a riser the foot arrives over its tread before it drops (by φ = DESCENT_ARRIVAL),
+    // so neither heel nor toe sweeps through the nosing behind it on the way down.
+    let arrival = match input.ground {
+        Some(g) if g1 < g0 || g.under.first().is_some_and(|&u| u > g1 + RISER_MIN) => {
+            DESCENT_ARRIVAL
+        }
+        _ => 1.0,
+    };
+    let progress = |phase: f64| match input.swing_path {
+        SwingPath::Linear => (phase / arrival).min(1.0),
+        SwingPath::Keyframes => {
+            let i = ((phase / arrival).min(1.0) * FRAMES_PER_STEP as f64).round() as usize;
+            input.profile.swing_progress(sw, i)
+        }
+    };
     let mut t = vec![0.0];
     let mut z = vec![a0.z];
-    for (p, h) in ANKLE_KEY_PHASES.iter().zip(heights) {
+    for (j, (p, h)) in ANKLE_KEY_PHASES.iter().zip(heights).enumerate() {
         t.push(*p);
-        z.push(floor(*p) + h);
+        let key = match input.ground {
+            // Over a stair each key height is measured from the highest ground the foot
+            // passes between the neighbouring keys (so the spline between keys clears the
+            // nosing too), plus the stair clearance (SPEC B4 b, raised for stairs).
+            Some(g) => {
+                let before = if j == 0 { 0.0 } else { ANKLE_KEY_PHASES[j - 1] };
+                let after = ANKLE_KEY_PHASES.get(j + 1).copied().unwrap_or(1.0);
+                let ground = g.max_over(progress(before), progress(after));
+                ground.max(floor(*p)) + h + g.lift
+            }
+            None => floor(*p) + h,
+        };
+        z.push(key);
     }
     t.push(1.0);
     z.push(a1.z);
@@ -217,13 +282,14 @@ pub(crate) fn step_curves(input: &StepInput<'_>) -> Result<StepCurves> {
     for i in 1..=FRAMES_PER_STEP {
         let phase = i as f64 / FRAMES_PER_STEP as f64;
         let pose = sim.pose_at(i);
-        let u = match input.swing_path {
-            SwingPath::Linear => phase,
-            SwingPath::Keyframes => input.profile.swing_progress(sw, i),
-        };
+        let u = progress(phase);
         let world = xy0.lerp(xy1, u).extend(height.value(phase));
         ankle_in_pelvis.push(pose.root_frame().inverse().transform_point3(world));
-        swing_floor.push(floor(phase));
+        swing_floor.push(match input.ground {
+            // the toe may not dip below the ground under the foot there
+            Some(g) => g.max_over(u - 0.02, u + 0.02),
+            None => floor(phase),
+        });
         stance_frames.push(pose);
     }
     Ok(StepCurves {
@@ -233,5 +299,6 @@ pub(crate) fn step_curves(input: &StepInput<'_>) -> Result<StepCurves> {
         start_swing_toe: input.start.angle(dhm::LegDofs::of(sw).toe_extension),
         offset_start: sim.offset_start,
         offset_end: sim.offset_end,
+        landing_pitch: input.ground.map(|_| leg_points_of(sk, input.target, sw).pitch()),
     })
 }

@@ -15,6 +15,8 @@ pub(crate) struct LegPoints {
     pub heel: DVec3,
     /// Toe tip on the sole.
     pub toe_tip: DVec3,
+    /// Toe (metatarsophalangeal) joint centre: the ball of the foot.
+    pub toe_joint: DVec3,
     /// Orientation of the ankle (foot) frame.
     pub foot: DMat3,
 }
@@ -48,7 +50,7 @@ pub(crate) fn leg_points(
     let toe_r = foot * dhm::fk::joint_rotation(Joint::toe(side), pose);
     let toe_joint = ankle + foot * skeleton.offset(Joint::toe(side));
     let toe_tip = toe_joint + toe_r * skeleton.toe_tip_offset(side);
-    LegPoints { ankle, heel, toe_tip, foot }
+    LegPoints { ankle, heel, toe_tip, toe_joint, foot }
 }
 
 /// As [`leg_points`] with the pose's own root frame.
@@ -75,12 +77,15 @@ pub(crate) struct StanceContact {
     /// roll ends exactly at the target posture's toes (CCD moves the stance hip, and with it
     /// the foot's pitch, after the toes were set flat).
     pub toe_bias: f64,
+    /// The ground's pitch under the stance foot, radians, positive uphill along the foot: the
+    /// foot lies flat on a slope at this pitch in mid-stance.
+    pub slope: f64,
 }
 
 impl StanceContact {
     /// A contact at `heel` and `toe` without toe bias.
     pub fn new(heel: DVec3, toe: DVec3) -> StanceContact {
-        StanceContact { heel, toe, toe_bias: 0.0 }
+        StanceContact { heel, toe, toe_bias: 0.0, slope: 0.0 }
     }
 
     /// The toe bias that makes [`place_stance`] at φ = 1 keep the toes of `target`.
@@ -92,7 +97,7 @@ impl StanceContact {
     ) -> StanceContact {
         let pitch = leg_points_of(skeleton, target, stance).pitch();
         let toe = LegDofs::of(stance).toe_extension;
-        let rule = skeleton.limits(toe).clamp((-pitch).max(0.0));
+        let rule = skeleton.limits(toe).clamp((self.slope - pitch).max(0.0));
         StanceContact { toe_bias: target.angle(toe) - rule, ..self }
     }
 }
@@ -129,7 +134,9 @@ pub(crate) fn place_stance(
     let raw = pts.pitch();
     let early = 1.0 - smoothstep(0.0, roll::HEEL_END, phase);
     let late = smoothstep(roll::TOE_START.0, roll::TOE_START.1, phase);
-    let wanted = raw.max(0.0) * early + raw.min(0.0) * late;
+    // pitches relative to the ground's (0 on the level)
+    let s = contact.slope;
+    let wanted = s + (raw - s).max(0.0) * early + (raw - s).min(0.0) * late;
     let dorsi = leg.ankle_dorsiflexion;
     let limits = skeleton.limits(dorsi);
     let mut pitch = raw;
@@ -143,7 +150,7 @@ pub(crate) fn place_stance(
         pitch = pts.pitch();
     }
     let toe = leg.toe_extension;
-    let t = skeleton.limits(toe).clamp((-pitch).max(0.0) + contact.toe_bias * late);
+    let t = skeleton.limits(toe).clamp((s - pitch).max(0.0) + contact.toe_bias * late);
     if t != pose.angle(toe) {
         pose.set_angle(toe, t);
         pts = leg_points(skeleton, &root, pose, stance);
@@ -157,8 +164,21 @@ pub(crate) fn place_stance(
 /// The toe contact of a stance foot whose heel is at `heel` and whose long axis points at
 /// `yaw`: the toe tip of the flat foot.
 pub(crate) fn toe_contact(skeleton: &Skeleton, stance: Side, heel: DVec3, yaw: f64) -> DVec3 {
+    toe_contact_on_slope(skeleton, stance, heel, yaw, 0.0)
+}
+
+/// As [`toe_contact`] with the foot lying on ground pitched by `slope` radians (positive
+/// uphill along the foot).
+pub(crate) fn toe_contact_on_slope(
+    skeleton: &Skeleton,
+    stance: Side,
+    heel: DVec3,
+    yaw: f64,
+    slope: f64,
+) -> DVec3 {
     let l = flat_foot_length(skeleton, stance);
-    heel + DVec3::new(l * yaw.cos(), l * yaw.sin(), 0.0)
+    let (h, v) = (l * slope.cos(), l * slope.sin());
+    heel + DVec3::new(h * yaw.cos(), h * yaw.sin(), v)
 }
 
 /// Turns the stance hip's internal/external rotation so that the stance foot's long axis

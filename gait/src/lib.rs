@@ -13,6 +13,10 @@ pub mod posture;
 pub mod profile;
 pub mod source;
 pub mod spline;
+pub mod stair_posture;
+pub mod stairs;
+pub mod terrain;
+pub mod testing;
 pub mod walker;
 
 pub use curves::SwingPath;
@@ -25,6 +29,7 @@ pub use profile::{GaitProfile, FRAMES_PER_STEP};
 pub use source::{Channel, GaitSource, GaitTiming, Keyframe, Speed, CHANNEL_COUNT};
 pub use spline::{CubicSpline, EndCondition};
 pub use walker::{
-    FootholdSearch, Footprint, FootprintSummary, ProbeRule, Resample, StageTimings, SteerFrom,
-    Step, StepOutcome, StepRecord, StopReason, Walk, WalkOptions, WalkState, WalkSummary, Walker,
+    BlockedRiser, FootholdSearch, Footprint, FootprintSummary, ProbeRule, Resample, StageTimings,
+    StairPattern, StairStep, SteerFrom, Step, StepOutcome, StepRecord, StopReason, Walk,
+    WalkOptions, WalkState, WalkSummary, Walker,
 };

@@ -58,6 +58,9 @@ pub(crate) fn step_frames(
             pose.angles[c] = skeleton.limits(dof).clamp(v);
         }
         solver.solve_ankle_in_pelvis(skeleton, &mut pose, swing, curves.ankle_in_pelvis[i - 1]);
+        if let (Some(p1), true) = (curves.landing_pitch, i < FRAMES_PER_STEP) {
+            level_foot_over_stair(skeleton, &mut pose, swing, phase, p1);
+        }
         if i < FRAMES_PER_STEP {
             // (the last frame is F_t, whose heel B3 placed)
             keep_toes_above(skeleton, &mut pose, swing, curves.swing_floor[i - 1]);
@@ -69,6 +72,29 @@ pub(crate) fn step_frames(
         frames.push(pose);
     }
     frames
+}
+
+/// Over a stair the swing foot must not point its toes into the next riser: from mid-swing
+/// the ankle dorsiflexes (only ever up) so that the foot's pitch is at least a floor that
+/// rises from 20° toes-down at φ = 0.4 to the landing pitch of F_t by φ = 0.9 (stair
+/// ascent: the foot comes in level or toes up for a forefoot or flat landing, Riener et al.
+/// 2002).
+fn level_foot_over_stair(skeleton: &Skeleton, pose: &mut Pose, swing: Side, phase: f64, p1: f64) {
+    let w = smoothstep(0.4, 0.9, phase);
+    if w <= 0.0 {
+        return;
+    }
+    let floor = (-20f64).to_radians() * (1.0 - w) + p1 * w;
+    let d = LegDofs::of(swing).ankle_dorsiflexion;
+    let lim = skeleton.limits(d);
+    for _ in 0..2 {
+        let pitch = leg_points_of(skeleton, pose, swing).pitch();
+        if pitch >= floor - 1e-6 {
+            return;
+        }
+        // dorsiflexion raises the toes (pitch) about one for one
+        pose.set_angle(d, lim.clamp(pose.angle(d) + (floor - pitch)));
+    }
 }
 
 /// Raises the swing toe tip to the floor at `floor` if it is below: first the toes extend,

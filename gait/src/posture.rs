@@ -10,6 +10,10 @@
 //! IK on the swing leg alone. When the swing leg still falls short (a shorter or a higher or
 //! lower step than the keyframe's: the pelvis must sink or rise), the stance knee joins in:
 //! a few trial bends or stretches of it, each followed by the solve above.
+//!
+//! Over a riser the walker sets F_t directly instead (module [`crate::stair_posture`]: the
+//! pelvis height first, both legs in closed form) and falls back to this solve only when that
+//! misses d_h.
 
 use dhm::{
     Anchor, CcdIk, FootPoint, IkGoal, IkSolver, JointLimits, LegDofs, Pose, Side, Skeleton,
@@ -49,6 +53,39 @@ pub fn method_solver(tolerance: f64) -> CcdIk {
     }
 }
 
+/// What B3 must know about the ground of a step beyond the heel target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PostureHints {
+    /// How far the swing knee may bend or straighten from the keyframe's, radians
+    /// ([`KNEE_SLACK`] on the level; more over a riser: stair ascent lands with the knee bent
+    /// ≈ 50–60°, Riener et al. 2002, *Gait & Posture* 15:32–44).
+    pub knee_slack: f64,
+    /// Stance-knee changes to try when the swing leg alone misses, degrees.
+    pub stance_knee_steps: &'static [f64],
+    /// The landing foot's smallest pitch (toes up positive), radians: the ground's slope
+    /// under it (0 on the level), so the toes never point into an uphill ramp.
+    pub min_pitch: f64,
+}
+
+impl PostureHints {
+    /// The level floor: the method's B3.
+    pub const LEVEL: PostureHints = PostureHints {
+        knee_slack: KNEE_SLACK,
+        stance_knee_steps: &STANCE_KNEE_STEPS,
+        min_pitch: 0.0,
+    };
+}
+
+/// Over a riser the pelvis rises or sinks by the riser height: the stance knee takes more
+/// of it (stair descent: the stance knee bends to ≈ 40–90° before the lower heel lands,
+/// McFadyen & Winter 1988, *J Biomech* 21:733–744), degrees.
+pub(crate) const STAIR_STANCE_KNEE_STEPS: [f64; 12] =
+    [5.0, -5.0, 10.0, -10.0, 15.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0];
+
+/// The swing knee's slack over a riser, radians (90°: the knee's whole working range in
+/// stair gait).
+pub(crate) const STAIR_KNEE_SLACK: f64 = 90.0 * std::f64::consts::PI / 180.0;
+
 /// The result of B3.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TargetPosture {
@@ -76,6 +113,7 @@ pub(crate) fn target_posture(
     contact: &StanceContact,
     stance_yaw: f64,
     target: DVec3,
+    hints: &PostureHints,
 ) -> Result<TargetPosture> {
     let stance = swing.opposite();
     let mut pose = Pose::default();
@@ -95,7 +133,7 @@ pub(crate) fn target_posture(
         for (dof, half) in [
             (leg.hip_rotation, ROTATION_SLACK),
             (leg.hip_abduction, ABDUCTION_SLACK),
-            (leg.knee_flexion, KNEE_SLACK),
+            (leg.knee_flexion, hints.knee_slack),
         ] {
             let l = skeleton.limits(dof);
             let q = pose.angle(dof);
@@ -112,8 +150,8 @@ pub(crate) fn target_posture(
     // when it falls short, the stance knee takes part too, a coordinate step at a time
     // (CCD over the lower limbs: the stance knee, then the symmetric hips and swing knee).
     let knee = LegDofs::of(stance).knee_flexion;
-    let mut best = solve_from(skeleton, solver, &goal, pose, &mut iterations)?;
-    for delta in STANCE_KNEE_STEPS {
+    let mut best = solve_from(skeleton, solver, &goal, pose, hints.min_pitch, &mut iterations)?;
+    for &delta in hints.stance_knee_steps {
         if best.1 < solver.tolerance {
             break;
         }
@@ -124,7 +162,8 @@ pub(crate) fn target_posture(
         }
         start.set_angle(knee, k);
         place_stance(skeleton, &mut start, stance, 1.0, contact);
-        let candidate = solve_from(skeleton, solver, &goal, start, &mut iterations)?;
+        let candidate =
+            solve_from(skeleton, solver, &goal, start, hints.min_pitch, &mut iterations)?;
         if candidate.1 < best.1 {
             best = candidate;
         }
@@ -147,6 +186,7 @@ fn solve_from(
     solver: &CcdIk,
     goal: &IkGoal,
     start: Pose,
+    min_pitch: f64,
     iterations: &mut u32,
 ) -> Result<(Pose, f64)> {
     let swing = goal.side;
@@ -160,7 +200,7 @@ fn solve_from(
         let sol = solver.solve(skeleton, &current, goal)?;
         *iterations += sol.outcome.iterations;
         let mut p = sol.pose;
-        let changed = keep_toes_up(skeleton, &mut p, swing);
+        let changed = keep_toes_up(skeleton, &mut p, swing, min_pitch);
         let e = heel_error(&p);
         if e < best.1 {
             best = (p, e);
@@ -174,7 +214,7 @@ fn solve_from(
         let mut p = best.0;
         let local = p.root_frame().inverse().transform_point3(goal.target);
         TwoLinkLegIk::default().solve_in_pelvis(skeleton, &mut p, swing, FootPoint::Heel, local);
-        let toes_down = leg_points_of(skeleton, &p, swing).pitch() < 0.0;
+        let toes_down = leg_points_of(skeleton, &p, swing).pitch() < min_pitch;
         let e = heel_error(&p);
         if e < best.1 && !toes_down {
             best = (p, e);
@@ -183,13 +223,13 @@ fn solve_from(
     Ok(best)
 }
 
-/// At heel strike the toes must not point below the heel: raise them to level if they do.
-/// Returns whether the pose was changed.
-fn keep_toes_up(skeleton: &Skeleton, pose: &mut Pose, swing: Side) -> bool {
+/// At heel strike the toes must not point below the heel (below the ground's pitch
+/// `min_pitch` on a slope): raise them to it if they do. Returns whether the pose was changed.
+fn keep_toes_up(skeleton: &Skeleton, pose: &mut Pose, swing: Side, min_pitch: f64) -> bool {
     let pitch = leg_points_of(skeleton, pose, swing).pitch();
-    if pitch < 0.0 {
+    if pitch < min_pitch {
         let d = LegDofs::of(swing).ankle_dorsiflexion;
-        pose.set_angle(d, skeleton.limits(d).clamp(pose.angle(d) - pitch));
+        pose.set_angle(d, skeleton.limits(d).clamp(pose.angle(d) - (pitch - min_pitch)));
         true
     } else {
         false

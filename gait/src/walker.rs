@@ -13,11 +13,19 @@ use crate::curves::{step_curves, wrap, StepInput, SwingPath};
 use crate::database::KeyframeDatabase;
 use crate::error::{Error, Result};
 use crate::foothold::{Foothold, FootholdHit, FootholdProbe, MostPoints};
-use crate::kinematics::{leg_points_of, toe_contact, StanceContact};
+use crate::kinematics::{flat_foot_length, toe_contact_on_slope};
+use crate::kinematics::{leg_points_of, StanceContact};
 use crate::motion::step_frames;
 use crate::posture::{method_solver, target_posture, TargetPosture};
+use crate::posture::{PostureHints, STAIR_KNEE_SLACK, STAIR_STANCE_KNEE_STEPS};
 use crate::profile::{GaitProfile, FRAMES_PER_STEP};
 use crate::source::{GaitSource, Speed};
+use crate::stair_posture::stair_posture;
+use crate::stairs::{
+    clearance, heel_on_tread, riser_in_reach, slope_step_scale, swing_ground, toe_clear_of,
+    HEEL_MARGIN, LEVEL_GRADE, MIN_APPROACH_STEP, REACH_SLACK, STAIR_RISE,
+};
+use crate::terrain::{self, RISER_MIN};
 
 /// How the target trajectory is resampled before walking.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -90,7 +98,35 @@ pub struct WalkOptions {
     pub steer_from: SteerFrom,
     /// Where the probe point is put.
     pub probe: ProbeRule,
+    /// How a stair is climbed: a tread a step, or both feet on each tread.
+    pub stair_pattern: StairPattern,
+    /// Risers higher than this are climbed (and descended) step-to whatever
+    /// `stair_pattern` says, m.
+    pub comfortable_riser_m: f64,
+    /// Clearance the swing foot keeps over a nosing, added to the keyframes' ankle heights
+    /// over a stair, m.
+    pub stair_clearance_m: f64,
 }
+
+/// How a stair is walked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StairPattern {
+    /// Step-over: each step goes one tread beyond the stance foot (adults' reciprocal stair
+    /// gait).
+    StepOver,
+    /// Step-to: the swing foot joins the stance foot on its tread before the other foot goes
+    /// on (the pattern of many older people, and of anyone on high risers).
+    StepTo,
+}
+
+/// Default [`WalkOptions::comfortable_riser_m`]: 0.18 m, the largest riser ISO 21542 (and
+/// most building codes) allows on a public stair; higher risers are walked step-to.
+pub const COMFORTABLE_RISER: f64 = 0.18;
+/// Default [`WalkOptions::stair_clearance_m`]: 4 cm. Measured toe clearance over a stair
+/// nosing is about 3–5 cm in young and old adults (ascent: ≈ 3.5–4 cm; descent heel
+/// clearance ≈ 3–4 cm: Hamel et al. 2005, *Gait & Posture* 21:135–140; Begg et al. on
+/// minimum foot clearance); the walker aims at the middle of that.
+pub const STAIR_CLEARANCE: f64 = 0.04;
 
 impl Default for WalkOptions {
     fn default() -> WalkOptions {
@@ -108,6 +144,9 @@ impl Default for WalkOptions {
             swing_path: SwingPath::Linear,
             steer_from: SteerFrom::FeetMidpoint,
             probe: ProbeRule::StanceRelative,
+            stair_pattern: StairPattern::StepOver,
+            comfortable_riser_m: COMFORTABLE_RISER,
+            stair_clearance_m: STAIR_CLEARANCE,
         }
     }
 }
@@ -132,6 +171,13 @@ impl WalkOptions {
         positive("foothold_radius", self.foothold_radius)?;
         positive("max_step_height", self.max_step_height)?;
         positive("heel_tolerance", self.heel_tolerance)?;
+        positive("comfortable_riser_m", self.comfortable_riser_m)?;
+        if !(self.stair_clearance_m.is_finite() && self.stair_clearance_m >= 0.0) {
+            return Err(Error::InvalidOption {
+                field: "stair_clearance_m",
+                value: self.stair_clearance_m,
+            });
+        }
         if self.step_scales.is_empty() {
             return Err(Error::InvalidOption { field: "step_scales", value: 0.0 });
         }
@@ -186,6 +232,9 @@ pub struct WalkState {
     pub stance_heel: DVec3,
     /// Steps taken so far.
     pub steps: usize,
+    /// Pitch of the ground under the stance foot along the heading, radians (uphill
+    /// positive; 0 on the level and on grades under [`LEVEL_GRADE`]).
+    pub stance_slope: f64,
 }
 
 /// B2's result for one step length.
@@ -201,6 +250,33 @@ pub struct FootholdSearch {
     pub probe: FootholdProbe,
     /// The foothold, if any.
     pub hit: Option<FootholdHit>,
+    /// The step goes up or down a riser: how.
+    pub stair: Option<StairStep>,
+    /// A riser ahead the walker may not take (higher than the profile's step height).
+    pub blocked: Option<BlockedRiser>,
+    /// Grade (rise over run) of the ground at the landing along the heading; 0 on the level.
+    pub landing_grade: f64,
+}
+
+/// A step up or down a riser, as B2 planned it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StairStep {
+    /// Height of the landing tread above the stance surface, m (negative down).
+    pub rise: f64,
+    /// Depth of the landing tread along the heading, m (`None`: a landing or floor deeper
+    /// than the scan).
+    pub tread_depth: Option<f64>,
+    /// A step-to step: the swing foot joins the stance foot on its tread.
+    pub join: bool,
+}
+
+/// A riser too high for the profile.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BlockedRiser {
+    /// Its height, m (positive: up).
+    pub riser_m: f64,
+    /// The middle of its edge under the swing foot's line, m.
+    pub at: DVec3,
 }
 
 /// One step taken.
@@ -224,6 +300,14 @@ pub struct Step {
     pub stride: f64,
     /// Time per stage, s.
     pub timings: StageTimings,
+    /// The step went up or down a riser.
+    pub stair: Option<StairStep>,
+    /// The swing toe tip's smallest height above the ground under it over the swing
+    /// (φ ≥ 0.25, after toe-off, to the frame before heel strike), m: over the nosings on a
+    /// stair step, over the floor otherwise.
+    pub toe_clearance: f64,
+    /// Pitch of the ground at the landing along the heading, radians (0: level).
+    pub landing_slope: f64,
 }
 
 /// Why a walk ended without reaching its goal.
@@ -249,6 +333,17 @@ pub enum StopReason {
         target: DVec3,
         /// The closest the heel came, m.
         error: f64,
+    },
+    /// A riser higher than the profile's step height (`max_step_height`) is in the way.
+    StepTooHigh {
+        /// Index of the step that could not be taken.
+        step: usize,
+        /// The riser's height, m (negative: a step down).
+        riser_m: f64,
+        /// Where its edge is, m.
+        at: DVec3,
+        /// The profile's largest step height, m.
+        limit_m: f64,
     },
     /// The step limit was reached before the goal.
     StepLimit {
@@ -294,6 +389,10 @@ pub struct StepRecord {
     pub stride: f64,
     /// Time per stage, s.
     pub timings: StageTimings,
+    /// The step went up or down a riser.
+    pub stair: Option<StairStep>,
+    /// The swing toe's smallest clearance over the ground (see [`Step::toe_clearance`]), m.
+    pub toe_clearance_m: f64,
 }
 
 /// A whole walk.
@@ -321,6 +420,22 @@ pub struct Walk {
     pub step_seconds: f64,
     /// The speed class walked at.
     pub speed: Speed,
+}
+
+impl Walk {
+    /// The smallest toe clearance over a stair's nosings (steps with a riser), m.
+    pub fn min_toe_clearance_stair(&self) -> Option<f64> {
+        min_of(self.steps.iter().filter(|s| s.stair.is_some()).map(|s| s.toe_clearance_m))
+    }
+
+    /// The smallest toe clearance over level floor and slopes (steps without a riser), m.
+    pub fn min_toe_clearance_level(&self) -> Option<f64> {
+        min_of(self.steps.iter().filter(|s| s.stair.is_none()).map(|s| s.toe_clearance_m))
+    }
+}
+
+fn min_of(values: impl Iterator<Item = f64>) -> Option<f64> {
+    values.fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.min(v))))
 }
 
 /// A heel strike, for reports.
@@ -353,6 +468,12 @@ pub struct WalkSummary {
     pub stop: Option<StopReason>,
     /// The speed class.
     pub speed: Speed,
+    /// Steps that went up or down a riser.
+    pub stair_steps: usize,
+    /// The smallest toe clearance over a stair's nosings, m (`None`: no stair step).
+    pub min_toe_clearance_m: Option<f64>,
+    /// The smallest toe clearance over level floor and slopes, m.
+    pub min_toe_clearance_level_m: Option<f64>,
 }
 
 impl Walk {
@@ -378,6 +499,9 @@ impl Walk {
             seconds,
             stop: self.stop,
             speed: self.speed,
+            stair_steps: self.steps.iter().filter(|s| s.stair.is_some()).count(),
+            min_toe_clearance_m: self.min_toe_clearance_stair(),
+            min_toe_clearance_level_m: self.min_toe_clearance_level(),
         }
     }
 }
@@ -498,7 +622,9 @@ impl Walker {
             }
         }
         let stance_heel = leg_points_of(sk, &pose, stance).heel;
-        Ok(WalkState { pose, swing: first_swing, heading, stance_heel, steps: 0 })
+        let dir = DVec2::new(heading.cos(), heading.sin());
+        let stance_slope = level_or(terrain::grade(surface, stance_heel, dir)).atan();
+        Ok(WalkState { pose, swing: first_swing, heading, stance_heel, steps: 0, stance_slope })
     }
 
     /// B2 for one step length: the turn toward `reach_target` (clamped to θ_turn^max), the
@@ -530,22 +656,166 @@ impl Walker {
         let turn = wrap(desired - state.heading).clamp(-options.max_turn, options.max_turn);
         let heading = state.heading + turn;
         let v = DVec2::new(heading.cos(), heading.sin());
-        let stride = self.profile.stride() * scale;
-        let p = match options.probe {
-            ProbeRule::SwingHeel => x_hs.truncate() + stride * v,
-            ProbeRule::StanceRelative => {
-                let d = self.profile.landing(state.swing);
-                let (fwd, left) = (d.x * scale, d.y);
-                state.stance_heel.truncate() + fwd * v + left * v.perp()
+        let stance_z = state.stance_heel.z;
+        let d = self.profile.landing(state.swing);
+        let (fwd, left) = match options.probe {
+            ProbeRule::SwingHeel => {
+                let rel = x_hs.truncate() + self.profile.stride() * scale * v
+                    - state.stance_heel.truncate();
+                (rel.dot(v), rel.dot(v.perp()))
             }
+            ProbeRule::StanceRelative => (d.x * scale, d.y),
         };
-        let probe = FootholdProbe {
-            point: p.extend(state.stance_heel.z),
-            radius: options.foothold_radius,
-            half_height: options.max_step_height,
+        let line = state.stance_heel.truncate() + left * v.perp();
+        let at = |f: f64| line + f * v;
+        let foot = flat_foot_length(sk, state.swing);
+        let mut search = FootholdSearch {
+            turn,
+            heading,
+            stride: self.profile.stride() * scale,
+            probe: FootholdProbe {
+                point: at(fwd).extend(stance_z),
+                radius: options.foothold_radius,
+                half_height: options.max_step_height,
+            },
+            hit: None,
+            stair: None,
+            blocked: None,
+            landing_grade: 0.0,
         };
-        let hit = foothold.find(surface, &probe);
-        Ok(FootholdSearch { turn, heading, stride, probe, hit })
+        // Step-to: a swing foot still on the tread below (or above) joins the stance foot.
+        let swing_z = leg_points_of(sk, &state.pose, state.swing).toe_tip.z;
+        let dz = stance_z - swing_z;
+        let step_to =
+            options.stair_pattern == StairPattern::StepTo || dz.abs() > options.comfortable_riser_m;
+        if dz.abs() > STAIR_RISE && step_to {
+            search.stride = (at(0.0) - x_hs.truncate()).length();
+            let j = self.tread_foothold(
+                surface,
+                foothold,
+                search,
+                at(0.0),
+                stance_z,
+                dz,
+                None,
+                true,
+                foot,
+            );
+            return Ok(j);
+        }
+        let reach = d.x.max(fwd) * REACH_SLACK + foot + HEEL_MARGIN;
+        // A stance heel overhanging the nosing behind (see `stairs::toe_clear_of`) stands over
+        // the tread below: the scan starts where the stance foot is supported.
+        let start = terrain::supported_from(surface, line.extend(stance_z), v, 0.5 * foot);
+        let mut profile = terrain::scan(
+            surface,
+            (line + start * v).extend(stance_z),
+            v,
+            reach - start,
+            options.max_step_height,
+        );
+        profile.shift(start);
+        if riser_in_reach(&profile, fwd, foot).is_some() {
+            let r = profile.risers[0];
+            if r.rise().abs() > options.max_step_height {
+                search.blocked = Some(BlockedRiser {
+                    riser_m: r.rise(),
+                    at: at(r.distance).extend(r.from.max(r.to)),
+                });
+                return Ok(search);
+            }
+            let depth = profile.risers.get(1).map(|n| n.distance - r.distance);
+            let next_up = profile.risers.get(1).filter(|n| n.rise() > 0.0).map(|n| {
+                let from = (line + r.distance * v).extend(n.from);
+                // the highest surface within the riser plus the step threshold above the tread
+                let (reach, depth) = (n.rise() + RISER_MIN, n.distance - r.distance);
+                r.distance + terrain::first_higher(surface, from, v, 0.0, depth, reach)
+            });
+            let onto = toe_clear_of(heel_on_tread(r.distance, depth, foot, fwd), next_up, foot);
+            let before = r.distance - foot - HEEL_MARGIN;
+            let onto_ok = onto <= d.x * REACH_SLACK;
+            let approach = before >= MIN_APPROACH_STEP
+                && (!onto_ok || (before - fwd).abs() < (onto - fwd).abs());
+            if !approach {
+                search.stride = (at(onto) - x_hs.truncate()).length();
+                let (z, rise) = (r.to, r.rise());
+                let t = self.tread_foothold(
+                    surface,
+                    foothold,
+                    search,
+                    at(onto),
+                    z,
+                    rise,
+                    depth,
+                    false,
+                    foot,
+                );
+                return Ok(t);
+            }
+            search.probe.point = at(before).extend(stance_z);
+            search.stride = self.profile.stride() * before / d.x.max(1e-9);
+        } else {
+            // slopes: shorter steps on steep grades (see `slope_step_scale`)
+            let g = level_or(terrain::grade(surface, at(fwd).extend(stance_z), v))
+                .abs()
+                .max(state.stance_slope.tan().abs());
+            let k = slope_step_scale(g);
+            if k < 1.0 {
+                search.probe.point = at(fwd * k).extend(stance_z);
+                search.stride *= k;
+            }
+        }
+        search.hit = foothold.find(surface, &search.probe);
+        if let Some(h) = search.hit {
+            search.landing_grade = level_or(terrain::grade(surface, h.target, v));
+        }
+        Ok(search)
+    }
+
+    /// B2 on a stair: the tread whose points fill C_F best at the tread's height (C_F put at
+    /// the tread's middle, no taller than half the risers either side, so a neighbouring
+    /// tread cannot win), the heel target at `heel` on it.
+    #[allow(clippy::too_many_arguments)]
+    fn tread_foothold(
+        &self,
+        surface: &dyn WalkSurface,
+        foothold: &dyn Foothold,
+        mut search: FootholdSearch,
+        heel: DVec2,
+        tread_z: f64,
+        rise: f64,
+        depth: Option<f64>,
+        join: bool,
+        foot: f64,
+    ) -> FootholdSearch {
+        let half_depth = depth.map_or(0.15, |d| 0.5 * d);
+        // C_F is centred under the foot's middle, not its heel: the heel lands near a tread's
+        // edge (or overhangs it going up a short going), where a cylinder at the heel would
+        // hold half as many of the tread's points, and a scanned tread has few to spare.
+        let v = DVec2::new(search.heading.cos(), search.heading.sin());
+        let mid = heel + 0.5 * foot * v;
+        search.probe = FootholdProbe {
+            point: mid.extend(tread_z),
+            radius: search.probe.radius.min(0.45 * 2.0 * half_depth),
+            half_height: (0.45 * rise.abs()).clamp(0.015, search.probe.half_height),
+        };
+        search.stair = Some(StairStep { rise, tread_depth: depth, join });
+        // A heel overhanging the nosing behind (a going shorter than the foot, going up:
+        // see `stairs::toe_clear_of`) stands at the height of the tread under the midfoot.
+        search.hit = foothold.find(surface, &search.probe).map(|mut h| {
+            let on_tread = surface.support(heel, tread_z, RISER_MIN);
+            let under_foot = on_tread.or_else(|| {
+                surface
+                    .support(mid, tread_z, RISER_MIN)
+                    .map(|s| pointenv::Support { region: s.region, ..s })
+            });
+            if let Some(s) = under_foot {
+                h.target = heel.extend(s.z);
+                h.region = s.region;
+            }
+            h
+        });
+        search
     }
 
     /// B3: the target posture F_t for a foothold found by [`foothold`](Self::foothold)
@@ -573,18 +843,40 @@ impl Walker {
         let stance = swing.opposite();
         let heel = state.stance_heel;
         let yaw = leg_points_of(sk, &state.pose, stance).yaw();
-        let contact = StanceContact::new(heel, toe_contact(sk, stance, heel, yaw));
+        let slope = state.stance_slope;
+        let toe = toe_contact_on_slope(sk, stance, heel, yaw, slope);
+        let contact = StanceContact { slope, ..StanceContact::new(heel, toe) };
         let target = search.hit.map_or(search.probe.point, |h| h.target);
+        let hints = match search.stair {
+            Some(_) => PostureHints {
+                knee_slack: STAIR_KNEE_SLACK,
+                stance_knee_steps: &STAIR_STANCE_KNEE_STEPS,
+                min_pitch: 0.0,
+            },
+            None => PostureHints { min_pitch: search.landing_grade.atan(), ..PostureHints::LEVEL },
+        };
+        let key = self.profile.keyframe(swing, FRAMES_PER_STEP);
+        // Over a riser the pelvis height is set first and the legs solved in closed form
+        // (module `stair_posture`); the CCD search stays as the fallback.
+        let direct = search.stair.and_then(|_| {
+            let tol = options.heel_tolerance;
+            stair_posture(sk, key, search.heading, search.turn, swing, &contact, yaw, target, tol)
+        });
+        if let Some(posture) = direct.filter(|p| p.converged) {
+            let contact = contact.with_toe_bias_for(sk, &posture.pose, stance);
+            return Ok((posture, contact));
+        }
         let posture = target_posture(
             sk,
             &self.solver(options),
-            self.profile.keyframe(swing, FRAMES_PER_STEP),
+            key,
             search.heading,
             search.turn,
             swing,
             &contact,
             yaw,
             target,
+            &hints,
         )?;
         let contact = contact.with_toe_bias_for(sk, &posture.pose, stance);
         Ok((posture, contact))
@@ -613,6 +905,14 @@ impl Walker {
             let search = self.foothold(surface, foothold, state, reach_target, scale, options)?;
             timings.b2 += t.elapsed().as_secs_f64();
             first_probe.get_or_insert(search.probe.point);
+            if let Some(b) = search.blocked {
+                return Ok(StepOutcome::Stopped(StopReason::StepTooHigh {
+                    step: state.steps,
+                    riser_m: b.riser_m,
+                    at: b.at,
+                    limit_m: options.max_step_height,
+                }));
+            }
             let Some(hit) = search.hit else { continue };
             let t = Instant::now();
             let (posture, contact) = self.posture_and_contact(state, &search, options)?;
@@ -621,24 +921,16 @@ impl Walker {
                 unreachable = Some((hit.target, posture.error));
                 continue;
             }
-            let t = Instant::now();
-            let input = StepInput {
-                skeleton: sk,
-                profile: &self.profile,
-                swing: state.swing,
-                start: &state.pose,
-                target: &posture.pose,
-                heading: state.heading,
-                turn: search.turn,
-                contact: &contact,
-                target_floor: hit.target.z,
-                swing_path: options.swing_path,
-            };
-            let curves = step_curves(&input)?;
-            timings.b4 += t.elapsed().as_secs_f64();
-            let t = Instant::now();
-            let frames = step_frames(sk, &self.profile, state.swing, &curves, &self.two_link);
-            timings.b5 += t.elapsed().as_secs_f64();
+            let (frames, toe_clearance) = self.swing(
+                surface,
+                state,
+                &search,
+                &posture.pose,
+                &contact,
+                hit.target.z,
+                options,
+                &mut timings,
+            )?;
             let last = frames.last().copied().unwrap_or(posture.pose);
             let heel_strike = leg_points_of(sk, &last, state.swing).heel;
             return Ok(StepOutcome::Stepped(Box::new(Step {
@@ -651,6 +943,9 @@ impl Walker {
                 turn: search.turn,
                 stride: search.stride,
                 timings,
+                stair: search.stair,
+                toe_clearance,
+                landing_slope: search.landing_grade.atan(),
             })));
         }
         let position = state.pose.root_position;
@@ -666,6 +961,82 @@ impl Walker {
         }))
     }
 
+    /// B4 and B5 of a step whose target posture is `target`, and the toe clearance the swing
+    /// kept. Over a stair the swing ankle's keys are lifted over the ground under the foot
+    /// plus the stair clearance; if the swing still comes closer to a nosing than half that
+    /// clearance, the keys are raised by the shortfall and the swing is made again (once).
+    #[allow(clippy::too_many_arguments)]
+    fn swing(
+        &self,
+        surface: &dyn WalkSurface,
+        state: &WalkState,
+        search: &FootholdSearch,
+        target: &Pose,
+        contact: &StanceContact,
+        target_floor: f64,
+        options: &WalkOptions,
+        timings: &mut StageTimings,
+    ) -> Result<(Vec<Pose>, f64)> {
+        let sk = self.body.skeleton();
+        let sw = state.swing;
+        let g0 = contact.heel.z;
+        // the highest tread of the step: a step-to join down starts above both supports
+        let start = leg_points_of(sk, &state.pose, sw);
+        let top = g0.max(target_floor).max(start.toe_tip.z.min(start.heel.z));
+        let mut ground = search.stair.map(|_| {
+            let a0 = leg_points_of(sk, &state.pose, sw).ankle.truncate();
+            let a1 = leg_points_of(sk, target, sw).ankle.truncate();
+            let d = a1 - a0;
+            let dir = if d.length() > 0.05 {
+                d.normalize()
+            } else {
+                DVec2::new(search.heading.cos(), search.heading.sin())
+            };
+            let back = (-sk.heel_offset(sw).x).max(0.0);
+            let front = flat_foot_length(sk, sw) - back;
+            swing_ground(surface, a0, a1, dir, back, front, top, options.stair_clearance_m)
+        });
+        let mut tries = 0;
+        loop {
+            let t = Instant::now();
+            let input = StepInput {
+                skeleton: sk,
+                profile: &self.profile,
+                swing: sw,
+                start: &state.pose,
+                target,
+                heading: state.heading,
+                turn: search.turn,
+                contact,
+                target_floor,
+                swing_path: options.swing_path,
+                ground: ground.as_ref(),
+            };
+            let curves = step_curves(&input)?;
+            timings.b4 += t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            let frames = step_frames(sk, &self.profile, sw, &curves, &self.two_link);
+            let exact = ground.is_some();
+            let (from, to) = if exact { STAIR_CLEARANCE_FRAMES } else { LEVEL_CLEARANCE_FRAMES };
+            let toes =
+                frames.iter().enumerate().skip(from - 1).take(to + 1 - from).flat_map(|(i, f)| {
+                    let p = leg_points_of(sk, f, sw);
+                    [(i, p.toe_tip), (i, p.toe_joint)]
+                });
+            let floor = |i: usize| curves.swing_floor[i];
+            let c = clearance(surface, toes, exact, options.max_step_height, floor);
+            timings.b5 += t.elapsed().as_secs_f64();
+            let short = 0.5 * options.stair_clearance_m - c;
+            match ground.as_mut() {
+                Some(g) if short > 0.0 && tries == 0 && c.is_finite() => {
+                    g.lift += short + 0.5 * options.stair_clearance_m;
+                    tries += 1;
+                }
+                _ => return Ok((frames, c)),
+            }
+        }
+    }
+
     /// The state after `step` was taken from `state`.
     pub fn advance(&self, state: &WalkState, step: &Step) -> WalkState {
         let pose = step.frames.last().copied().unwrap_or(state.pose);
@@ -675,6 +1046,7 @@ impl Walker {
             heading: state.heading + step.turn,
             stance_heel: step.heel_strike,
             steps: state.steps + 1,
+            stance_slope: step.landing_slope,
         }
     }
 
@@ -787,6 +1159,8 @@ impl Walker {
                         turn: step.turn,
                         stride: step.stride,
                         timings: step.timings,
+                        stair: step.stair,
+                        toe_clearance_m: step.toe_clearance,
                     });
                     motion.poses.extend_from_slice(&step.frames);
                     state = next;
@@ -811,6 +1185,25 @@ impl Walker {
             step_seconds,
             speed: self.profile.speed(),
         })
+    }
+}
+
+/// Frames (1-based, inclusive) over which a stair step's toe clearance is measured: from
+/// after toe-off (≈ 60–62 % of the gait cycle, φ ≈ 0.2–0.24 of the step, Perry & Burnfield
+/// 2010) to the frame before heel strike: every nosing the foot passes.
+const STAIR_CLEARANCE_FRAMES: (usize, usize) = (25, 99);
+/// Frames over which a level step's minimum toe clearance (MTC) is measured: mid-swing, where
+/// MTC occurs (≈ 75–87 % of the gait cycle, Begg et al. 2007, *Gait & Posture* 25:191–198),
+/// φ ≈ 0.3–0.8 of the step; the model's foot grazes the floor at toe-off and just before heel
+/// strike (it is kept on, not through, the floor there), which is contact, not clearance.
+const LEVEL_CLEARANCE_FRAMES: (usize, usize) = (30, 80);
+
+/// `grade`, or 0 if it is below [`LEVEL_GRADE`] (scan noise on a level floor).
+fn level_or(grade: f64) -> f64 {
+    if grade.abs() < LEVEL_GRADE {
+        0.0
+    } else {
+        grade
     }
 }
 

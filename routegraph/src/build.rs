@@ -34,12 +34,12 @@ use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use glam::{DVec2, DVec3};
-use pointenv::{EnvironmentBuilder, ObstacleQuery, SurfaceSample, WalkSurface};
+use pointenv::{EnvironmentBuilder, ObstacleQuery, RegionId, Stair, SurfaceSample, WalkSurface};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::graph::{Edge, EdgeKind, GraphStats, Node, NodeId, RouteGraph};
+use crate::graph::{Edge, EdgeKind, GraphStats, Node, NodeId, RouteGraph, StairInfo};
 use crate::grid::NodeGrid;
 use crate::landmarks::Landmarks;
 use crate::standing::{self, SAME_SURFACE_M as SAME};
@@ -217,6 +217,21 @@ impl RouteGraph {
     where
         W: WalkSurface + ObstacleQuery + Sync + ?Sized,
     {
+        Self::build_with_stairs(env, params, &[])
+    }
+
+    /// As [`RouteGraph::build`], and the edges between the surfaces of one of `stairs`
+    /// (its treads and the floors at its ends) are marked with that stair
+    /// ([`Edge::stair`]), so that routes and errors can name it. Pass
+    /// [`EnvironmentModel::stairs`](pointenv::EnvironmentModel::stairs) for a scanned model.
+    ///
+    /// # Errors
+    ///
+    /// As [`RouteGraph::build`].
+    pub fn build_with_stairs<W>(env: &W, params: &GraphParams, stairs: &[Stair]) -> Result<Self>
+    where
+        W: WalkSurface + ObstacleQuery + Sync + ?Sized,
+    {
         params.validate()?;
         let mut stats = GraphStats::default();
         let mut clock = Lap::start();
@@ -266,6 +281,7 @@ impl RouteGraph {
             .map(|i| edges_of(env, &nodes, &lattice, &grid, i, params))
             .collect();
         let mut edges: Vec<Edge> = per_node.into_iter().flatten().collect();
+        mark_stairs(&mut edges, stairs);
         clock.lap(&mut stats, "edges");
         if params.max_gap_m > link {
             let gaps = gap_edges(env, &nodes, &lattice, &grid, &edges, params);
@@ -285,6 +301,7 @@ impl RouteGraph {
             components: Vec::new(),
             landmarks: Landmarks::default(),
             stats: GraphStats::default(),
+            stairs: stairs.iter().map(StairInfo::of).collect(),
         };
         margins(&mut graph, &lattice);
         clock.lap(&mut stats, "margins");
@@ -300,6 +317,28 @@ impl RouteGraph {
         clock.lap(&mut stats, "stats");
         graph.stats = stats;
         Ok(graph)
+    }
+}
+
+/// Marks each edge between two different surfaces of one stair with the stair.
+fn mark_stairs(edges: &mut [Edge], stairs: &[Stair]) {
+    if stairs.is_empty() {
+        return;
+    }
+    // Region → the stairs it is part of (a floor may be the foot of several).
+    let mut of_region: std::collections::HashMap<RegionId, Vec<usize>> = Default::default();
+    for (k, s) in stairs.iter().enumerate() {
+        for &r in s.treads.iter().chain([&s.bottom, &s.top]) {
+            of_region.entry(r).or_default().push(k);
+        }
+    }
+    for e in edges.iter_mut() {
+        let [ra, rb] = e.regions;
+        if ra == rb {
+            continue;
+        }
+        let (Some(sa), Some(sb)) = (of_region.get(&ra), of_region.get(&rb)) else { continue };
+        e.stair = sa.iter().find(|k| sb.contains(k)).copied();
     }
 }
 
@@ -613,6 +652,7 @@ where
             grade,
             clearance_m: clearance,
             over_gap,
+            stair: None,
         });
     }
     out
@@ -734,6 +774,7 @@ where
                     grade,
                     clearance_m: clearance,
                     over_gap: true,
+                    stair: None,
                 });
             }
             out
@@ -1002,6 +1043,7 @@ mod tests {
             grade: 0.0,
             clearance_m: 1.0,
             over_gap: false,
+            stair: None,
         };
         let (start, adj) = adjacency(3, &[e(0, 1), e(1, 2)]);
         assert_eq!(start, vec![0, 1, 3, 4]);

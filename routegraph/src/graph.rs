@@ -88,6 +88,39 @@ pub struct Edge {
     /// True when no walk surface was found under its middle: it bridges a strip the scan
     /// missed between two surfaces that continue into each other.
     pub over_gap: bool,
+    /// The stair whose surfaces it joins (an index into [`RouteGraph::stairs`]), when the
+    /// graph was built with stairs ([`RouteGraph::build_with_stairs`]).
+    pub stair: Option<usize>,
+}
+
+/// A stair the graph was built with, as routes and errors name it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StairInfo {
+    /// Its id in the environment ([`pointenv::Stair::id`]).
+    pub id: usize,
+    /// Number of risers.
+    pub risers: usize,
+    /// Mean riser height (m).
+    pub riser_m: f64,
+    /// The middle of its lowest nosing: where the flight starts.
+    pub foot: DVec3,
+}
+
+impl StairInfo {
+    pub(crate) fn of(s: &pointenv::Stair) -> Self {
+        let foot = s.nosings.first().map_or(DVec3::ZERO, |n| (n.a + n.b) * 0.5);
+        Self { id: s.id, risers: s.risers(), riser_m: s.rise_m() / s.risers().max(1) as f64, foot }
+    }
+}
+
+impl std::fmt::Display for StairInfo {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "stair {} ({} risers of {:.2} m) at ({:.2}, {:.2})",
+            self.id, self.risers, self.riser_m, self.foot.x, self.foot.y
+        )
+    }
 }
 
 impl Edge {
@@ -156,6 +189,8 @@ pub struct RouteGraph {
     pub(crate) components: Vec<ComponentInfo>,
     pub(crate) landmarks: Landmarks,
     pub(crate) stats: GraphStats,
+    /// The stairs it was built with; [`Edge::stair`] indexes this list.
+    pub(crate) stairs: Vec<StairInfo>,
 }
 
 impl RouteGraph {
@@ -223,6 +258,11 @@ impl RouteGraph {
     /// [`Node::component`] of a node indexes this list.
     pub fn components(&self) -> &[ComponentInfo] {
         &self.components
+    }
+
+    /// The stairs it was built with (empty unless [`RouteGraph::build_with_stairs`]).
+    pub fn stairs(&self) -> &[StairInfo] {
+        &self.stairs
     }
 
     /// Counts and timings of the build.

@@ -66,7 +66,7 @@ use serde::{Deserialize, Serialize};
 pub use build::GraphParams;
 pub use cost::{Profile, RouteCost, ShortestLength};
 pub use error::{ComponentInfo, Endpoint, Error, Result};
-pub use graph::{Edge, EdgeId, EdgeKind, GraphStats, Node, NodeId, RouteGraph};
+pub use graph::{Edge, EdgeId, EdgeKind, GraphStats, Node, NodeId, RouteGraph, StairInfo};
 pub use search::{Route, SearchOptions};
 pub use summary::RouteSummary;
 pub use trajectory::{Trajectory, TrajectoryParams};

@@ -441,6 +441,7 @@ impl RouteGraph {
         let mut narrow: Option<(f64, DVec3)> = None;
         let mut n_narrow = 0;
         let (mut n_steps, mut max_step) = (0, 0.0f64);
+        let mut stairs: Vec<usize> = Vec::new();
         let (mut n_slopes, mut max_grade) = (0, 0.0f64);
         let mut other = 0;
         let mut note_narrow = |c: f64, p: DVec3| {
@@ -463,6 +464,11 @@ impl RouteGraph {
             if edge.kind == EdgeKind::Step {
                 n_steps += 1;
                 max_step = max_step.max(edge.step_m);
+                if let Some(s) = edge.stair {
+                    if !stairs.contains(&s) {
+                        stairs.push(s);
+                    }
+                }
             } else if edge.clearance_m < w {
                 let mid = (self.nodes[edge.a as usize].position
                     + self.nodes[edge.b as usize].position)
@@ -484,7 +490,11 @@ impl RouteGraph {
             ));
         }
         if n_steps > 0 {
-            parts.push(format!("{n_steps} steps (up to {max_step:.2} m)"));
+            let named: Vec<String> =
+                stairs.iter().filter_map(|&s| self.stairs.get(s)).map(|s| s.to_string()).collect();
+            let on =
+                if named.is_empty() { String::new() } else { format!(" on {}", named.join(", ")) };
+            parts.push(format!("{n_steps} steps (up to {max_step:.2} m){on}"));
         }
         if n_slopes > 0 {
             parts.push(format!(

@@ -54,6 +54,9 @@ pub(crate) struct Footprint {
     pub own: Vec<(u64, u64, f64)>,
     /// Columns filled by bridging, with the plane height.
     pub filled: Vec<(u64, u64, f64)>,
+    /// Chamfer distance of each filled column from the region's own columns (raster
+    /// steps of 5 per column).
+    pub filled_reach: Vec<u32>,
 }
 
 struct Raster {
@@ -288,8 +291,74 @@ impl Ctx<'_> {
             let (x, y) = r.xy(i);
             let c = self.grid.column_centre(x as u64, y as u64);
             fp.filled.push((x as u64, y as u64, d.plane.z_at(c.x, c.y)));
+            fp.filled_reach.push(d.dist[i]);
         }
         fp
+    }
+}
+
+/// Settles the columns that two surfaces a step apart both bridged, or that one bridged
+/// over the other's scanned part: each goes to the surface scanned there, else to the one
+/// whose scanned part is nearest. Without this a stair tread, bridged over the columns of
+/// the treads next to it (the riser up is below foot height, so it does not block; the
+/// tread below may be too sparse to show as a drop), would spread over the whole flight.
+///
+/// Surfaces at the same height (within `step_tolerance`) or more than `foot_height` apart
+/// (a table over a floor) do not compete.
+pub(crate) fn settle_overlaps<G: Send>(
+    fps: &mut [(G, Footprint)],
+    step_tolerance: f64,
+    foot_height: f64,
+) {
+    use rayon::prelude::*;
+    // (column, reach (0 for scanned), footprint, index in `filled` or OWN, height)
+    const OWN: u32 = u32::MAX;
+    let mut entries: Vec<(u64, u32, u32, u32, f32)> = Vec::new();
+    for (f, (_, fp)) in fps.iter().enumerate() {
+        let f = f as u32;
+        for &(x, y, z) in &fp.own {
+            entries.push((super::voxel::pack_column(x, y), 0, f, OWN, z as f32));
+        }
+        for (k, (&(x, y, z), &r)) in fp.filled.iter().zip(&fp.filled_reach).enumerate() {
+            entries.push((super::voxel::pack_column(x, y), r.max(1), f, k as u32, z as f32));
+        }
+    }
+    if entries.iter().all(|e| e.3 == OWN) {
+        return;
+    }
+    entries.par_sort_unstable_by_key(|e| e.0);
+    let mut drop: Vec<(u32, u32)> = Vec::new();
+    for group in entries.chunk_by(|a, b| a.0 == b.0) {
+        if group.len() < 2 {
+            continue;
+        }
+        for e in group.iter().filter(|e| e.3 != OWN) {
+            let beaten = group.iter().any(|o| {
+                let dz = f64::from((o.4 - e.4).abs());
+                o.2 != e.2 && dz > step_tolerance && dz <= foot_height && (o.1, o.2) < (e.1, e.2)
+            });
+            if beaten {
+                drop.push((e.2, e.3));
+            }
+        }
+    }
+    drop.sort_unstable();
+    for group in drop.chunk_by(|a, b| a.0 == b.0) {
+        let fp = &mut fps[group[0].0 as usize].1;
+        let mut keep = vec![true; fp.filled.len()];
+        for &(_, k) in group {
+            keep[k as usize] = false;
+        }
+        let mut k = 0;
+        fp.filled.retain(|_| {
+            k += 1;
+            keep[k - 1]
+        });
+        let mut k = 0;
+        fp.filled_reach.retain(|_| {
+            k += 1;
+            keep[k - 1]
+        });
     }
 }
 

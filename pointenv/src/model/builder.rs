@@ -6,14 +6,14 @@ use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::bridge::{Ctx, Footprint, Union};
+use super::bridge::{self, Ctx, Footprint, Union};
 use super::grow::{self, CoarseHeights, GrowParams, Grown, SurfaceHeights, NONE};
 use super::layers::Layers;
 use super::obstacles::{self, ObstacleGrid};
 use super::plane::PlaneFit;
 use super::surface::{ColumnSurface, SurfaceIndex};
 use super::voxel::{self, Columns, VoxelGrid};
-use super::{normals, EnvironmentModel, PointClass, Region};
+use super::{features, normals, EnvironmentModel, PointClass, Region};
 use crate::error::{Error, Result};
 use crate::PointCloud;
 
@@ -95,7 +95,7 @@ pub struct BuildStats {
     /// Points of Q.
     pub q_points: usize,
     /// Seconds per stage, in order: `voxel`, `normals`, `regions`, `bridging`,
-    /// `obstacles`, `index`.
+    /// `obstacles`, `index`, `features` (stairs and ramps).
     pub seconds: Vec<(String, f64)>,
 }
 
@@ -209,8 +209,11 @@ impl EnvironmentBuilder {
             head_height: self.head_height,
         };
         let (mut grown, mut owner) = grow::grow(&q, &columns, &grid, &layers, &gp);
-        // Each round refits the planes, so a floor that took a ramp's foot lets go of more.
+        // Each round refits the planes, so a floor that took a ramp's foot lets go of more;
+        // seams between surfaces of different tilt are settled first (a ramp that took a
+        // strip of the platform at its top gives it back).
         for _ in 0..3 {
+            grow::settle_seams(&columns, &grid, &layers, &mut grown, &mut owner, &gp, &q);
             grow::refine(&columns, &grid, &layers, &mut grown, &mut owner, &gp, &q);
         }
         // A region emptied by refining keeps its id, with no layer; later stages skip it.
@@ -268,7 +271,7 @@ impl EnvironmentBuilder {
                     )
             })
             .collect();
-        let footprints: Vec<(Grown, Footprint)> = merged
+        let mut footprints: Vec<(Grown, Footprint)> = merged
             .into_par_iter()
             .map(|g| {
                 let fp = if ctx.radius > 0 { ctx.footprint(&g) } else { own_only(&ctx, &g) };
@@ -276,6 +279,7 @@ impl EnvironmentBuilder {
             })
             .collect();
         drop(point_region);
+        bridge::settle_overlaps(&mut footprints, self.step_tolerance, self.foot_height);
         let cell_area = grid.size * grid.size;
         let largest_patch_m2 =
             footprints.iter().map(|(_, f)| f.own.len() as f64 * cell_area).fold(0.0, f64::max);
@@ -342,19 +346,25 @@ impl EnvironmentBuilder {
         let obstacle_grid = ObstacleGrid::new(obstacles.iter().map(|&i| q[i as usize]), 0.25);
         clock.lap(&mut stats, "index");
 
-        Ok(EnvironmentModel {
+        let mut model = EnvironmentModel {
             params: *self,
             grid,
             q,
             normals,
             class,
             regions,
+            stairs: Vec::new(),
+            ramps: Vec::new(),
             obstacles,
             columns,
             surface,
             obstacle_grid,
             stats,
-        })
+        };
+        progress("features");
+        (model.stairs, model.ramps) = features::detect(&model);
+        clock.lap(&mut model.stats, "features");
+        Ok(model)
     }
 
     /// Merge the grown regions that bridging finds to be one surface.
@@ -403,7 +413,7 @@ fn own_only(ctx: &Ctx, g: &Grown) -> Footprint {
             (x, y, ctx.layers.layers[l as usize].z)
         })
         .collect();
-    Footprint { own, filled: Vec::new() }
+    Footprint { own, filled: Vec::new(), filled_reach: Vec::new() }
 }
 
 fn make_region(

@@ -423,7 +423,11 @@ pub(crate) fn refine(
         }
         loose.retain(|&l| owner[l] == NONE);
     }
-    // Rebuild each region's layers and plane sums from the final owners.
+    rebuild(layers, regions, owner, q);
+}
+
+/// Rebuild each region's layers and plane sums from the layers' owners.
+fn rebuild(layers: &Layers, regions: &mut [Grown], owner: &[u32], q: &[DVec3]) {
     for g in regions.iter_mut() {
         g.layers.clear();
         g.fit = PlaneFit::new(g.fit.mean());
@@ -435,4 +439,115 @@ pub(crate) fn refine(
             add_layer(&mut g.fit, q, layers, l);
         }
     }
+}
+
+/// Hand the layers at a seam between regions of different tilt to the one whose plane fits
+/// them better, spreading from the seam for as long as the other region fits better.
+///
+/// Where a sloped run meets a level surface the two planes differ by less than the plane
+/// tolerance for a few columns either side of the seam, and along the whole edge of the
+/// level surface: a ramp grown before the platform at its top takes a strip of the
+/// platform along its full edge, and [`refine`] keeps it, since the strip pulls the ramp's
+/// plane toward itself. Regions of one tilt are left alone (bridging merges them).
+pub(crate) fn settle_seams(
+    cols: &Columns,
+    grid: &VoxelGrid,
+    layers: &Layers,
+    regions: &mut [Grown],
+    owner: &mut [u32],
+    p: &GrowParams,
+    q: &[DVec3],
+) {
+    use rayon::prelude::*;
+    const WELL_FITTED: f64 = 50.0;
+    /// Planes whose gradients differ by less (about 1.1°) are one tilt.
+    const SAME_TILT: f64 = 0.02;
+    let tolerance = p.plane_tolerance / 2.0;
+    let planes: Vec<_> = regions.iter().map(|g| g.fit.plane()).collect();
+    let well: Vec<bool> = regions.iter().map(|g| g.fit.count() >= WELL_FITTED).collect();
+    let residual = |l: usize, r: u32| {
+        let (ix, iy) = layers.column_xy(cols, l);
+        let c = grid.column_centre(ix, iy);
+        (layers.layers[l].z - planes[r as usize].z_at(c.x, c.y)).abs()
+    };
+    // The region among `l`'s neighbours that fits it better than its own, if any.
+    let better = |l: usize, owner: &[u32]| -> Option<u32> {
+        let a = owner[l];
+        if a == NONE {
+            return None;
+        }
+        let (ix, iy) = layers.column_xy(cols, l);
+        let z = layers.layers[l].z;
+        let own = residual(l, a);
+        let mut best: Option<(f64, u32)> = None;
+        for (dx, dy) in RING1 {
+            let Some(j) = column(cols, ix as i64 + dx, iy as i64 + dy) else { continue };
+            for m in layers.of_column(j) {
+                let b = owner[m];
+                if b == NONE
+                    || b == a
+                    || !well[b as usize]
+                    || (layers.layers[m].z - z).abs() > p.step_tolerance
+                    || (planes[a as usize].gradient - planes[b as usize].gradient).length()
+                        <= SAME_TILT
+                {
+                    continue;
+                }
+                let e = residual(l, b);
+                if e < own && e <= tolerance && best.is_none_or(|x| e < x.0) {
+                    best = Some((e, b));
+                }
+            }
+        }
+        best.map(|b| b.1)
+    };
+    // Two planes of different tilt are not both near level: each seam has a tilted region
+    // on one side, so only its layers and their neighbours are looked at (few, in a
+    // building: floors are level).
+    let tilted: Vec<usize> = regions
+        .iter()
+        .enumerate()
+        .filter(|(_, g)| !g.layers.is_empty() && g.fit.count() >= 3.0)
+        .filter(|(r, _)| planes[*r].gradient.length() > SAME_TILT / 2.0)
+        .map(|(r, _)| r)
+        .collect();
+    let first: Vec<(usize, u32)> = {
+        let o: &[u32] = owner;
+        tilted
+            .par_iter()
+            .flat_map_iter(|&r| regions[r].layers.iter().map(|&l| l as usize))
+            .flat_map_iter(|l| {
+                let (ix, iy) = layers.column_xy(cols, l);
+                let mut around = vec![l];
+                for (dx, dy) in RING1 {
+                    let Some(j) = column(cols, ix as i64 + dx, iy as i64 + dy) else { continue };
+                    around.extend(layers.of_column(j).filter(|&m| o[m] != NONE && o[m] != o[l]));
+                }
+                around.into_iter().filter_map(|m| better(m, o).map(|b| (m, b)))
+            })
+            .collect()
+    };
+    if first.is_empty() {
+        return;
+    }
+    let mut queue: VecDeque<usize> = VecDeque::new();
+    for &(l, b) in &first {
+        owner[l] = b;
+        queue.push_back(l);
+    }
+    while let Some(l) = queue.pop_front() {
+        let (ix, iy) = layers.column_xy(cols, l);
+        for (dx, dy) in RING1 {
+            let Some(j) = column(cols, ix as i64 + dx, iy as i64 + dy) else { continue };
+            for m in layers.of_column(j) {
+                if owner[m] != NONE && owner[m] != owner[l] {
+                    if let Some(b) = better(m, owner) {
+                        owner[m] = b;
+                        queue.push_back(m);
+                    }
+                }
+            }
+        }
+    }
+    rebuild(layers, regions, owner, q);
 }

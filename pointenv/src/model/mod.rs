@@ -2,12 +2,16 @@
 
 mod bridge;
 mod builder;
+mod contacts;
+mod features;
 mod grow;
 mod layers;
 pub(crate) mod normals;
 mod obstacles;
 mod plane;
 mod queries;
+mod ramps;
+mod stairs;
 mod surface;
 pub(crate) mod voxel;
 
@@ -15,6 +19,7 @@ use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
 pub use builder::{BuildStats, EnvironmentBuilder};
+pub use features::{Landing, Ramp, RampRun, Segment, Stair};
 pub use obstacles::{point_segment_distance, ObstacleGrid};
 
 use crate::query::RegionId;
@@ -82,6 +87,8 @@ pub struct EnvironmentModel {
     normals: Vec<DVec3>,
     class: Vec<PointClass>,
     regions: Vec<Region>,
+    stairs: Vec<Stair>,
+    ramps: Vec<Ramp>,
     obstacles: Vec<u32>,
     columns: Columns,
     surface: SurfaceIndex,
@@ -118,6 +125,16 @@ impl EnvironmentModel {
     /// One region, or `None` for an id out of range.
     pub fn region(&self, id: RegionId) -> Option<&Region> {
         self.regions.get(id as usize)
+    }
+
+    /// The stairs: chains of tread regions, in no particular order.
+    pub fn stairs(&self) -> &[Stair] {
+        &self.stairs
+    }
+
+    /// The ramps: chains of sloped runs and landings, in no particular order.
+    pub fn ramps(&self) -> &[Ramp] {
+        &self.ramps
     }
 
     /// Indices into Q of the obstacle points.

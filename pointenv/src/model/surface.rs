@@ -48,3 +48,12 @@ impl SurfaceIndex {
         }
     }
 }
+
+impl SurfaceIndex {
+    /// Every column with its surfaces, in no particular order.
+    pub fn iter(&self) -> impl Iterator<Item = ((u64, u64), &[ColumnSurface])> + '_ {
+        self.map.iter().map(|(&key, &(s, e))| {
+            (super::voxel::unpack_column(key), &self.entries[s as usize..e as usize])
+        })
+    }
+}

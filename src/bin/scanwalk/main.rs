@@ -1,4 +1,5 @@
-//! The `scanwalk` command line: synthetic buildings, environment models and routes.
+//! The `scanwalk` command line: synthetic buildings, environment models, routes, walks and
+//! accessibility evaluations.
 //!
 //! Exit codes: 0 on success, 2 with a one-line error on stderr for bad input.
 
@@ -6,10 +7,13 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+mod evaluate;
+
 use clap::{Parser, Subcommand, ValueEnum};
 use glam::DVec3;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use evaluate::EvaluateArgs;
 use scanwalk::dhm::{self, Body, Sex};
 use scanwalk::gait::{Speed, WalkOptions, Walker};
 use scanwalk::plan::region_colour;
@@ -21,6 +25,7 @@ use scanwalk::report::ModelSummary;
 use scanwalk::routegraph::{
     self, plan_route, GraphParams, PlanOptions, Profile, RouteGraph, RouteSummary,
 };
+use scanwalk::scenario::{places_beside, resolve_place, truth_path};
 
 #[derive(Parser)]
 #[command(
@@ -102,6 +107,49 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Evaluate accessibility: route, walk and criteria under a rule set, with a report.
+    /// With no CLOUD: the default synthetic office, built in memory, from `entrance` to
+    /// `top` for every profile, reported into out/report.
+    Evaluate {
+        /// The point cloud; none: the default synthetic office.
+        cloud: Option<PathBuf>,
+        /// Start: `X,Y,Z` in metres, or a place name (default with no CLOUD: entrance).
+        #[arg(long, allow_hyphen_values = true)]
+        from: Option<String>,
+        /// Goal: `X,Y,Z` in metres, or a place name (default with no CLOUD: top).
+        #[arg(long, allow_hyphen_values = true)]
+        to: Option<String>,
+        /// Who: adult, elderly, child, wheelchair, or all (default: all with no CLOUD,
+        /// adult otherwise).
+        #[arg(long)]
+        profile: Option<String>,
+        /// Rule set: ada2010 or japan.
+        #[arg(long, default_value = "ada2010")]
+        rules: String,
+        /// Write the report (report.json, summary.txt, plan and stick pictures) into DIR
+        /// (default with no CLOUD: out/report).
+        #[arg(long)]
+        report: Option<PathBuf>,
+        /// Print JSON (one object for one profile, an array for several) instead of text.
+        #[arg(long)]
+        json: bool,
+        /// Whole-building mode: every named place to --to (default: entrance), or without
+        /// named places every large floor region to --to, for every profile in parallel.
+        #[arg(long)]
+        building: bool,
+        /// Points of the default synthetic office.
+        #[arg(long, default_value_t = scanwalk::scenario::DEFAULT_POINTS)]
+        points: usize,
+        /// Voxel size of Q (m).
+        #[arg(long, default_value_t = EnvironmentBuilder::default().voxel_size)]
+        voxel: f64,
+        /// Units of the file's coordinates: m, mm, cm, ft or us-ft.
+        #[arg(long, default_value = "m")]
+        units: Units,
+        /// The file's up axis: x, y, z, -x, -y or -z.
+        #[arg(long, default_value = "z", allow_hyphen_values = true)]
+        up: UpAxis,
+    },
 }
 
 /// The point cloud and how to read it.
@@ -136,7 +184,8 @@ struct TripArgs {
 impl TripArgs {
     /// Start and goal as points.
     fn endpoints(&self) -> Result<(DVec3, DVec3)> {
-        Ok((place(&self.input.cloud, &self.from)?, place(&self.input.cloud, &self.to)?))
+        let places = places_beside(&self.input.cloud);
+        Ok((resolve_place(&places, &self.from)?, resolve_place(&places, &self.to)?))
     }
 }
 
@@ -158,6 +207,25 @@ fn main() -> ExitCode {
         Command::Walk { trip, stature, sex, speed, max_turn_deg, bvh, svg, json } => {
             let body = BodyArgs { stature, sex, speed, max_turn_deg };
             walk(&trip, &body, bvh.as_deref(), svg.as_deref(), json)
+        }
+        Command::Evaluate {
+            cloud,
+            from,
+            to,
+            profile,
+            rules,
+            report,
+            json,
+            building,
+            points,
+            voxel,
+            units,
+            up,
+        } => {
+            let read = ReadOptions { units, up, ..ReadOptions::default() };
+            let builder = EnvironmentBuilder { voxel_size: voxel, ..EnvironmentBuilder::default() };
+            let args = EvaluateArgs { from, to, profile, rules, report, json, building, points };
+            evaluate::run(cloud.as_deref(), &read, &builder, &args)
         }
     };
     match result {
@@ -190,13 +258,6 @@ fn synth_office(points: usize, seed: u64, out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// `b.ply` → `b.ply.truth.json`.
-fn truth_path(cloud: &Path) -> PathBuf {
-    let mut name = cloud.as_os_str().to_owned();
-    name.push(".truth.json");
-    PathBuf::from(name)
-}
-
 /// A model read and built, with the seconds of each stage (`read` first).
 struct Loaded {
     model: EnvironmentModel,
@@ -205,13 +266,19 @@ struct Loaded {
     seconds: Vec<(String, f64)>,
 }
 
-fn load(input: &CloudArgs) -> Result<Loaded> {
-    let opts = ReadOptions { units: input.units, up: input.up, ..ReadOptions::default() };
+/// A progress bar of bytes with `msg` before it.
+fn progress_bar(msg: &str) -> ProgressBar {
     let bar = ProgressBar::new(0).with_style(
         ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    bar.set_message(format!("reading {}", input.cloud.display()));
+    bar.set_message(msg.to_string());
+    bar
+}
+
+fn load(input: &CloudArgs) -> Result<Loaded> {
+    let opts = ReadOptions { units: input.units, up: input.up, ..ReadOptions::default() };
+    let bar = progress_bar(&format!("reading {}", input.cloud.display()));
     let t = Instant::now();
     let read = io::read_cloud_with_progress(&input.cloud, &opts, &mut |done, total| {
         bar.set_length(total);
@@ -240,7 +307,7 @@ fn load(input: &CloudArgs) -> Result<Loaded> {
 fn graph_of(loaded: &Loaded, seconds: &mut Vec<(String, f64)>) -> Result<RouteGraph> {
     let t = Instant::now();
     let params = GraphParams::for_environment(loaded.model.params());
-    let graph = RouteGraph::build(&loaded.model, &params)?;
+    let graph = RouteGraph::build_with_stairs(&loaded.model, &params, loaded.model.stairs())?;
     seconds.push(("graph".to_string(), t.elapsed().as_secs_f64()));
     Ok(graph)
 }
@@ -312,36 +379,6 @@ fn route(trip: &TripArgs, profile: &str, json: bool, svg: Option<&Path>) -> Resu
         Err(e) => println!("{profile}: not reachable: {e}"),
     }
     Ok(())
-}
-
-/// `X,Y,Z`, or a place named in the truth file beside the cloud (`b.ply.truth.json`).
-fn place(cloud: &Path, spec: &str) -> Result<DVec3> {
-    let parts: Vec<&str> = spec.split(',').map(str::trim).collect();
-    if parts.len() == 3 {
-        let v: Vec<f64> = parts.iter().filter_map(|p| p.parse().ok()).collect();
-        if v.len() == 3 && v.iter().all(|x| x.is_finite()) {
-            return Ok(DVec3::new(v[0], v[1], v[2]));
-        }
-        return Err(format!("`{spec}` is not a point X,Y,Z in metres").into());
-    }
-    let truth = truth_path(cloud);
-    let text = std::fs::read_to_string(&truth).map_err(|e| {
-        format!("`{spec}` is not X,Y,Z and no truth file names it ({}: {e})", truth.display())
-    })?;
-    let value: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", truth.display()))?;
-    let places = value.get("places").and_then(|p| p.as_object());
-    let found = places.and_then(|p| p.get(spec)).and_then(|p| p.as_array());
-    let xyz: Option<Vec<f64>> = found.map(|a| a.iter().filter_map(|v| v.as_f64()).collect());
-    match xyz {
-        Some(v) if v.len() == 3 => Ok(DVec3::new(v[0], v[1], v[2])),
-        _ => {
-            let names: Vec<&str> =
-                places.map(|p| p.keys().map(String::as_str).collect()).unwrap_or_default();
-            Err(format!("no place `{spec}` in {} (places: {})", truth.display(), names.join(", "))
-                .into())
-        }
-    }
 }
 
 /// Who walks, and how.

@@ -1,0 +1,66 @@
+//! What a criterion sees: the environment, the route, the walk, who and which rules.
+
+use dhm::Body;
+use gait::Walk;
+use glam::DVec3;
+use pointenv::EnvironmentModel;
+use routegraph::{Edge, Node, Plan, RouteGraph};
+
+use crate::profile::Profile;
+use crate::rules::{Limits, RuleSet};
+
+/// Everything one evaluation's criteria read. Built by the [`Evaluator`](crate::Evaluator);
+/// build one yourself to run criteria over a route and walk of your own.
+#[derive(Clone, Copy)]
+pub struct Context<'a> {
+    /// The environment model.
+    pub model: &'a EnvironmentModel,
+    /// The route graph built over it.
+    pub graph: &'a RouteGraph,
+    /// Start and goal as asked.
+    pub from: DVec3,
+    /// The goal.
+    pub to: DVec3,
+    /// The route and its trajectory, when one was found.
+    pub plan: Option<&'a Plan>,
+    /// Why no route was found, when none was (the route planner's message, extended by
+    /// the evaluator with the stair or step that blocks the way when it knows it).
+    pub route_error: Option<&'a str>,
+    /// The simulated walk, for profiles that walk and a route found.
+    pub walk: Option<&'a Walk>,
+    /// The walker's body (for body segments and clearances).
+    pub body: Option<&'a Body>,
+    /// Who.
+    pub profile: &'a Profile,
+    /// Which rules.
+    pub rules: RuleSet,
+}
+
+impl<'a> Context<'a> {
+    /// The rule set's limits.
+    pub fn limits(&self) -> &'static Limits {
+        self.rules.limits()
+    }
+
+    /// The route's nodes in walking order (empty without a route).
+    pub fn route_nodes(&self) -> impl Iterator<Item = &'a Node> + 'a {
+        let graph = self.graph;
+        self.plan.into_iter().flat_map(|p| p.route.nodes.iter()).filter_map(move |&n| graph.node(n))
+    }
+
+    /// The route's edges in walking order, each with the node it is walked from.
+    pub fn route_edges(&self) -> Vec<(&'a Edge, u32)> {
+        let Some(plan) = self.plan else { return Vec::new() };
+        plan.route
+            .edges
+            .iter()
+            .zip(plan.route.nodes.iter())
+            .filter_map(|(&e, &from)| self.graph.edge(e).map(|e| (e, from)))
+            .collect()
+    }
+
+    /// True when the route walks on region `r`.
+    pub fn route_uses_region(&self, r: u32) -> bool {
+        self.route_nodes().any(|n| n.region == r)
+    }
+}

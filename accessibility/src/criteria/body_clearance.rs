@@ -1,0 +1,198 @@
+//! The smallest clearance between the moving body (its segments as capsules) and the
+//! obstacle points.
+
+use dhm::{Body, Joint, Side, WorldTransforms};
+use glam::DVec3;
+use pointenv::ObstacleQuery;
+
+use super::Criterion;
+use crate::context::Context;
+use crate::finding::{Finding, Severity};
+
+/// A body segment as a capsule: the segment between two points, thickened by a radius.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Capsule {
+    /// Which segment.
+    pub name: &'static str,
+    /// One end (m).
+    pub a: DVec3,
+    /// The other end (m).
+    pub b: DVec3,
+    /// Radius (m).
+    pub radius: f64,
+}
+
+/// Stature the capsule radii below are given for (m); they scale with stature.
+const REFERENCE_STATURE_M: f64 = 1.75;
+/// Capsule radii (m) for a 1.75 m adult: half the mean segment circumference over π, from
+/// the US Army ANSUR II (2012) men's means, rounded and averaged along the segment (the
+/// trunk: half the chest breadth, so that its side clearance, which matters in doorways, is
+/// not underestimated). Approximate: a capsule is a coarse body.
+const TRUNK_R: f64 = 0.15;
+const HEAD_R: f64 = 0.09;
+const UPPER_ARM_R: f64 = 0.05;
+const FOREARM_R: f64 = 0.04;
+const HAND_R: f64 = 0.035;
+const THIGH_R: f64 = 0.08;
+const SHANK_R: f64 = 0.05;
+const FOOT_R: f64 = 0.04;
+
+/// The body's capsules in the posture `world` (from forward kinematics): trunk (two),
+/// head, and per side upper arm, forearm, hand, thigh, shank, foot.
+pub fn capsules(body: &Body, world: &WorldTransforms) -> [Capsule; 15] {
+    let s = body.dimensions().stature / REFERENCE_STATURE_M;
+    let p = |j: Joint| world.position(j);
+    let cap = |name, a, b, r: f64| Capsule { name, a, b, radius: r * s };
+    let side = |sd: Side| {
+        let (sh, el, wr, hip, kn, an) = match sd {
+            Side::Right => (
+                Joint::RightShoulder,
+                Joint::RightElbow,
+                Joint::RightWrist,
+                Joint::RightHip,
+                Joint::RightKnee,
+                Joint::RightAnkle,
+            ),
+            Side::Left => (
+                Joint::LeftShoulder,
+                Joint::LeftElbow,
+                Joint::LeftWrist,
+                Joint::LeftHip,
+                Joint::LeftKnee,
+                Joint::LeftAnkle,
+            ),
+        };
+        let n = |r: &'static str, l: &'static str| if sd == Side::Right { r } else { l };
+        [
+            cap(n("right upper arm", "left upper arm"), p(sh), p(el), UPPER_ARM_R),
+            cap(n("right forearm", "left forearm"), p(el), p(wr), FOREARM_R),
+            cap(n("right hand", "left hand"), p(wr), world.hand_tip(sd), HAND_R),
+            cap(n("right thigh", "left thigh"), p(hip), p(kn), THIGH_R),
+            cap(n("right shank", "left shank"), p(kn), p(an), SHANK_R),
+            cap(n("right foot", "left foot"), world.heel(sd), world.toe_tip(sd), FOOT_R),
+        ]
+    };
+    let [r0, r1, r2, r3, r4, r5] = side(Side::Right);
+    let [l0, l1, l2, l3, l4, l5] = side(Side::Left);
+    [
+        cap("lower trunk", p(Joint::Pelvis), p(Joint::Thoracic), TRUNK_R),
+        cap("upper trunk", p(Joint::Thoracic), p(Joint::Neck), TRUNK_R),
+        cap("head", p(Joint::Neck), world.head_top(), HEAD_R),
+        r0,
+        r1,
+        r2,
+        r3,
+        r4,
+        r5,
+        l0,
+        l1,
+        l2,
+        l3,
+        l4,
+        l5,
+    ]
+}
+
+/// The smallest body–obstacle clearance over the walk's frames (every `frame_stride`-th),
+/// each segment a capsule (see [`capsules`]): negative where a capsule would reach into an
+/// obstacle point.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyClearance {
+    /// Every this many frames (100 a step): 10 gives 10 postures a step (φ = 0.1, 0.2, …, 1:
+    /// both arm-swing extremes, at φ = 0.5 and 1).
+    pub frame_stride: usize,
+    /// Clearances are searched up to this distance (m); farther counts as this far.
+    pub search_radius_m: f64,
+}
+
+impl Default for BodyClearance {
+    fn default() -> Self {
+        BodyClearance { frame_stride: 10, search_radius_m: 0.2 }
+    }
+}
+
+/// Horizontal reach of a 1.75 m body's capsules from the pelvis (m): arm swing and trunk,
+/// generous. A frame whose pelvis is farther than this plus the search radius from every
+/// obstacle needs no segment queries.
+const REACH_M: f64 = 0.9;
+
+/// The smallest clearance and where: (clearance m, location, segment).
+pub fn min_body_clearance(
+    ctx: &Context,
+    frame_stride: usize,
+    search_radius_m: f64,
+) -> Option<(f64, DVec3, &'static str)> {
+    let (walk, body) = (ctx.walk?, ctx.body?);
+    let sk = body.skeleton();
+    let s = body.dimensions().stature / REFERENCE_STATURE_M;
+    let reach = REACH_M * s + search_radius_m;
+    let mut world = WorldTransforms::default();
+    let grid = ctx.model.obstacle_grid();
+    let mut best: Option<(f64, DVec3, &'static str)> = None;
+    for pose in walk.motion.poses.iter().step_by(frame_stride.max(1)) {
+        let root = pose.root_position;
+        if !root.is_finite() {
+            continue;
+        }
+        // The pelvis's horizontal clearance bounds every capsule's: a capsule whose ends
+        // are at most `h` from the pelvis (horizontally) is at least `c − h − radius` from
+        // every obstacle in the band, so only capsules that could come within the search
+        // radius are queried.
+        let band = (root.z - 1.2 * s, root.z + 1.1 * s);
+        let c = grid.horizontal_clearance(root.truncate(), band.0, band.1, reach);
+        if c >= reach {
+            continue;
+        }
+        sk.forward_kinematics(pose, &mut world);
+        for cap in capsules(body, &world) {
+            let h = (cap.a - root).truncate().length().max((cap.b - root).truncate().length());
+            if c - h - cap.radius >= search_radius_m {
+                continue;
+            }
+            let d = ctx.model.segment_clearance(cap.a, cap.b, search_radius_m + cap.radius);
+            let clear = d - cap.radius;
+            if best.is_none_or(|b| clear < b.0) {
+                best = Some((clear, (cap.a + cap.b) * 0.5, cap.name));
+            }
+        }
+    }
+    // No frame came near an obstacle: the clearance is at least the search radius.
+    best.or_else(|| {
+        walk.motion.poses.first().map(|p| (search_radius_m, p.root_position, "whole body"))
+    })
+}
+
+impl Criterion for BodyClearance {
+    fn name(&self) -> &'static str {
+        "body clearance"
+    }
+
+    fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
+        let Some((clear, at, segment)) =
+            min_body_clearance(ctx, self.frame_stride, self.search_radius_m)
+        else {
+            return;
+        };
+        let mut f = Finding::info(
+            "body/clearance",
+            "digital human segments as capsules (radii from ANSUR II means, scaled by \
+             stature) against obstacle points, every 10th frame",
+            clear,
+            "m",
+            at,
+            if clear < 0.0 {
+                format!("the {segment} reaches {:.0} mm into an obstacle", -clear * 1000.0)
+            } else if clear >= self.search_radius_m {
+                format!("the body stays {:.2} m or more from every obstacle", self.search_radius_m)
+            } else {
+                format!("smallest body clearance {:.0} mm ({segment})", clear * 1000.0)
+            },
+        )
+        .with_element(segment);
+        if clear < 0.0 {
+            f.severity = Severity::Warning;
+            f.limit = Some(0.0);
+        }
+        out.push(f);
+    }
+}

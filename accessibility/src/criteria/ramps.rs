@@ -1,0 +1,322 @@
+//! Ramps: running slope, rise per run, landings, width, cross slope.
+
+use glam::DVec3;
+use pointenv::Ramp;
+
+use super::Criterion;
+use crate::context::Context;
+use crate::finding::{judge, ratio, slope_deg, Bound, Finding};
+use crate::rules::{ada2010, tolerance, Limit, Limits};
+
+/// One sloped run as the criteria judge it.
+#[derive(Debug, Clone, PartialEq)]
+struct Run {
+    element: String,
+    slope_deg: f64,
+    cross_slope_deg: Option<f64>,
+    rise_m: Option<f64>,
+    width_m: Option<f64>,
+    location: DVec3,
+}
+
+/// The slope limit for a ramp of total rise `rise` (Japan allows 1:8 up to 16 cm).
+fn slope_limit(lim: &'static Limits, rise: Option<f64>) -> &'static Limit {
+    match (&lim.short_ramp, rise) {
+        (Some((l, max_rise)), Some(r)) if r <= *max_rise + tolerance::HEIGHT_M => l,
+        _ => &lim.ramp_slope,
+    }
+}
+
+fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Finding>) {
+    let lim = ctx.limits();
+    let sl = slope_limit(lim, total_rise);
+    let limit_deg = slope_deg(sl.value);
+    let el = &run.element;
+    if let Some(sev) = judge(run.slope_deg, limit_deg, Bound::AtMost, tolerance::SLOPE_DEG) {
+        out.push(
+            Finding::against(
+                sl,
+                sev,
+                run.slope_deg,
+                limit_deg,
+                "deg",
+                run.location,
+                format!(
+                    "{el}: running slope {:.2}° ({}), steeper than {}",
+                    run.slope_deg,
+                    ratio(run.slope_deg.to_radians().tan()),
+                    ratio(sl.value)
+                ),
+            )
+            .with_element(el.clone()),
+        );
+    }
+    if let Some(rise) = run.rise_m {
+        let l = &lim.ramp_rise_per_run;
+        if let Some(sev) = judge(rise, l.value, Bound::AtMost, tolerance::HEIGHT_M) {
+            out.push(
+                Finding::against(
+                    l,
+                    sev,
+                    rise,
+                    l.value,
+                    "m",
+                    run.location,
+                    format!("{el}: rises {:.0} mm in one run", rise * 1000.0),
+                )
+                .with_element(el.clone()),
+            );
+        }
+    }
+    if let Some(w) = run.width_m {
+        let l = &lim.ramp_width;
+        if let Some(sev) = judge(w, l.value, Bound::AtLeast, tolerance::WIDTH_M) {
+            out.push(
+                Finding::against(
+                    l,
+                    sev,
+                    w,
+                    l.value,
+                    "m",
+                    run.location,
+                    format!("{el}: {:.0} mm wide", w * 1000.0),
+                )
+                .with_element(el.clone()),
+            );
+        }
+    }
+    if let (Some(cs), Some(l)) = (run.cross_slope_deg, &lim.cross_slope) {
+        let limit_deg = slope_deg(l.value);
+        if let Some(sev) = judge(cs.abs(), limit_deg, Bound::AtMost, tolerance::SLOPE_DEG) {
+            out.push(
+                Finding::against(
+                    l,
+                    sev,
+                    cs.abs(),
+                    limit_deg,
+                    "deg",
+                    run.location,
+                    format!("{el}: cross slope {:.2}°", cs.abs()),
+                )
+                .with_element(el.clone()),
+            );
+        }
+    }
+}
+
+fn judge_model_ramp(ctx: &Context, ramp: &Ramp, out: &mut Vec<Finding>) {
+    let rise = ramp.rise_m();
+    let at = ramp
+        .runs
+        .first()
+        .and_then(|r| ctx.model.region(r.region))
+        .map_or(DVec3::ZERO, |r| r.centroid);
+    out.push(
+        Finding::info(
+            "ramp/figures",
+            "the environment model's ramp (pointenv)",
+            ramp.slope_deg(),
+            "deg",
+            at,
+            format!(
+                "ramp {}: {} runs, {:.2} m rise over {:.2} m, steepest {:.2}°",
+                ramp.id,
+                ramp.runs.len(),
+                rise,
+                ramp.length_m(),
+                ramp.slope_deg()
+            ),
+        )
+        .with_element(format!("ramp {}", ramp.id)),
+    );
+    for (k, r) in ramp.runs.iter().enumerate() {
+        let location = ctx.model.region(r.region).map_or_else(
+            || (r.low_end.a + r.low_end.b + r.high_end.a + r.high_end.b) * 0.25,
+            |g| g.centroid,
+        );
+        // The slopes are measured here again, over the run's points with its ends trimmed
+        // (see `trimmed_slopes_deg`); the model's own figures when that is not possible.
+        let (slope, cross) =
+            trimmed_slopes_deg(ctx.model, r.region).unwrap_or((r.slope_deg, r.cross_slope_deg));
+        let run = Run {
+            element: format!("ramp {} run {k}", ramp.id),
+            slope_deg: slope,
+            cross_slope_deg: Some(cross),
+            rise_m: Some(r.rise_m),
+            width_m: Some(r.width_m),
+            location,
+        };
+        judge_run(ctx, &run, Some(rise), out);
+    }
+    let l = &ctx.limits().landing_length;
+    for (k, landing) in ramp.landings.iter().enumerate() {
+        if let Some(sev) = judge(landing.length_m, l.value, Bound::AtLeast, tolerance::LENGTH_M) {
+            let at = ctx.model.region(landing.region).map_or(at, |g| g.centroid);
+            out.push(
+                Finding::against(
+                    l,
+                    sev,
+                    landing.length_m,
+                    l.value,
+                    "m",
+                    at,
+                    format!(
+                        "ramp {} landing {k}: {:.0} mm long",
+                        ramp.id,
+                        landing.length_m * 1000.0
+                    ),
+                )
+                .with_element(format!("ramp {} landing {k}", ramp.id)),
+            );
+        }
+    }
+}
+
+/// Share of a sloped region's length trimmed at each end before the slope fit: a run's
+/// foot and head blend into the landings (points within the plane tolerance of both).
+const TRIM: f64 = 0.2;
+
+/// Share of a sloped region's width trimmed at each side before the fit (parapet feet,
+/// ragged scan edges).
+const TRIM_SIDE: f64 = 0.1;
+
+/// Running and cross slope of a sloped region (degrees): a least-squares plane
+/// z = a + b·t + c·u over its points, t along the region's gradient and u across it, with
+/// the ends (20 %) and sides (10 %) trimmed. The whole-region plane reads a short run
+/// flatter than it is (the 1:8 ramp of the synthetic office: 6.5° against 7.1°), as the
+/// blend into the landings at its ends weighs much on a short run.
+pub fn trimmed_slopes_deg(model: &pointenv::EnvironmentModel, region: u32) -> Option<(f64, f64)> {
+    let g = model.region(region)?;
+    let dir = g.gradient.normalize_or_zero();
+    if dir == glam::DVec2::ZERO {
+        return None;
+    }
+    let q = model.q();
+    let pts: Vec<(f64, f64, f64)> = g
+        .points
+        .iter()
+        .filter_map(|&i| q.get(i as usize))
+        .map(|p| (p.truncate().dot(dir), dir.perp_dot(p.truncate()), p.z))
+        .collect();
+    let range = |f: fn(&(f64, f64, f64)) -> f64| {
+        pts.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)))
+    };
+    let (t0, t1) = range(|p| p.0);
+    let (u0, u1) = range(|p| p.1);
+    let (ta, tb) = (t0 + TRIM * (t1 - t0), t1 - TRIM * (t1 - t0));
+    let (ua, ub) = (u0 + TRIM_SIDE * (u1 - u0), u1 - TRIM_SIDE * (u1 - u0));
+    let mid: Vec<&(f64, f64, f64)> =
+        pts.iter().filter(|p| p.0 >= ta && p.0 <= tb && p.1 >= ua && p.1 <= ub).collect();
+    if mid.len() < 20 {
+        return None;
+    }
+    let n = mid.len() as f64;
+    let (mt, mu, mz) =
+        mid.iter().fold((0.0, 0.0, 0.0), |s, p| (s.0 + p.0 / n, s.1 + p.1 / n, s.2 + p.2 / n));
+    let (mut stt, mut suu, mut stu, mut stz, mut suz) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for p in &mid {
+        let (t, u, z) = (p.0 - mt, p.1 - mu, p.2 - mz);
+        stt += t * t;
+        suu += u * u;
+        stu += t * u;
+        stz += t * z;
+        suz += u * z;
+    }
+    let det = stt * suu - stu * stu;
+    if !(det.abs() > 1e-12) {
+        return None;
+    }
+    let b = (stz * suu - suz * stu) / det;
+    let c = (suz * stt - stz * stu) / det;
+    Some((b.abs().atan().to_degrees(), c.abs().atan().to_degrees()))
+}
+
+/// Sloped stretches of the route on regions no model ramp owns: consecutive route nodes on
+/// regions steeper than 1:20 (ADA §402.2: steeper walking surfaces are ramps), one run
+/// per region; slope from the region's plane, rise from the level surfaces before and
+/// after the stretch.
+fn route_runs(ctx: &Context) -> Vec<(Run, Option<f64>)> {
+    let nodes: Vec<_> = ctx.route_nodes().collect();
+    let ramp_deg = slope_deg(ada2010::RUNNING_SLOPE) + tolerance::SLOPE_DEG;
+    let owned = |r: u32| ctx.model.ramps().iter().any(|m| m.runs.iter().any(|x| x.region == r));
+    let sloped = |r: u32| ctx.model.region(r).is_some_and(|g| g.slope_deg > ramp_deg) && !owned(r);
+    let level_z = |i: usize| {
+        let n = nodes[i];
+        ctx.model.region(n.region).map_or(n.position.z, |g| {
+            if g.slope_deg <= ramp_deg {
+                g.plane_z(n.position.x, n.position.y)
+            } else {
+                n.position.z
+            }
+        })
+    };
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < nodes.len() {
+        if !sloped(nodes[i].region) {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        let region = nodes[i].region;
+        while i < nodes.len() && nodes[i].region == region {
+            i += 1;
+        }
+        let Some(g) = ctx.model.region(region) else { continue };
+        let rise = (start > 0 && i < nodes.len()).then(|| (level_z(i) - level_z(start - 1)).abs());
+        let run = Run {
+            element: format!("sloped region {region}"),
+            slope_deg: trimmed_slopes_deg(ctx.model, region).map_or(g.slope_deg, |s| s.0),
+            cross_slope_deg: trimmed_slopes_deg(ctx.model, region).map(|s| s.1),
+            rise_m: rise,
+            width_m: None,
+            location: g.centroid,
+        };
+        out.push((run, rise));
+    }
+    out.dedup_by(|a, b| a.0.element == b.0.element);
+    out
+}
+
+/// The ramps the route uses (or, with `all`, every ramp of the model): each run's slope
+/// (1:12; Japan 1:8 up to 16 cm of rise), rise per run, width and cross slope, and each
+/// landing's length. Sloped parts of the route that the model does not name as a ramp are
+/// judged as ramp runs from the route graph and the regions.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Ramps {
+    /// Judge every ramp of the model (whole-building mode).
+    pub all: bool,
+}
+
+impl Criterion for Ramps {
+    fn name(&self) -> &'static str {
+        "ramps"
+    }
+
+    fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
+        for ramp in ctx.model.ramps() {
+            if self.all || ramp.runs.iter().any(|r| ctx.route_uses_region(r.region)) {
+                judge_model_ramp(ctx, ramp, out);
+            }
+        }
+        for (run, rise) in route_runs(ctx) {
+            out.push(
+                Finding::info(
+                    "ramp/figures",
+                    "route graph nodes on a sloped walk-surface region (plane fit)",
+                    run.slope_deg,
+                    "deg",
+                    run.location,
+                    format!(
+                        "{}: slope {:.2}°{}",
+                        run.element,
+                        run.slope_deg,
+                        rise.map(|r| format!(", rise {:.0} mm", r * 1000.0)).unwrap_or_default()
+                    ),
+                )
+                .with_element(run.element.clone()),
+            );
+            judge_run(ctx, &run, rise, out);
+        }
+    }
+}

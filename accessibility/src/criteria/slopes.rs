@@ -1,0 +1,101 @@
+//! Running and cross slopes of the level walking surfaces along the route.
+
+use glam::{DVec2, DVec3};
+
+use super::Criterion;
+use crate::context::Context;
+use crate::finding::{judge, ratio, slope_deg, Bound, Finding};
+use crate::rules::{ada2010, tolerance};
+
+/// Running and cross slopes of the walking surfaces the route crosses, judged region by
+/// region from each region's fitted plane (a whole-region fit: node-level gradients carry
+/// millimetres of scan noise over 0.25 m, about 0.7°, more than the 1:48 limit's 1.2°).
+/// Regions steeper than 1:20 are ramps and left to [`Ramps`](super::Ramps).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Slopes;
+
+impl Criterion for Slopes {
+    fn name(&self) -> &'static str {
+        "slopes"
+    }
+
+    fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
+        let nodes: Vec<_> = ctx.route_nodes().collect();
+        if nodes.is_empty() {
+            return;
+        }
+        let ramp_deg = slope_deg(ada2010::RUNNING_SLOPE) + tolerance::SLOPE_DEG;
+        let lim = ctx.limits();
+        let mut steepest: Option<(f64, DVec3)> = None;
+        let mut i = 0;
+        while i < nodes.len() {
+            let region = nodes[i].region;
+            let start = i;
+            while i < nodes.len() && nodes[i].region == region {
+                i += 1;
+            }
+            let Some(g) = ctx.model.region(region) else { continue };
+            if g.slope_deg > ramp_deg {
+                continue;
+            }
+            let (a, b) = (nodes[start].position, nodes[i - 1].position);
+            let dir = (b - a).truncate().normalize_or_zero();
+            if dir == DVec2::ZERO {
+                continue;
+            }
+            let running = g.gradient.dot(dir).abs();
+            let cross = g.gradient.perp_dot(dir).abs();
+            let at = (a + b) * 0.5;
+            if steepest.is_none_or(|s| running > s.0) {
+                steepest = Some((running, at));
+            }
+            if let Some(l) = &lim.running_slope {
+                let (m, lim_deg) = (slope_deg(running), slope_deg(l.value));
+                if let Some(sev) = judge(m, lim_deg, Bound::AtMost, tolerance::SLOPE_DEG) {
+                    out.push(
+                        Finding::against(
+                            l,
+                            sev,
+                            m,
+                            lim_deg,
+                            "deg",
+                            at,
+                            format!(
+                                "running slope {m:.2}° ({}) on region {region}",
+                                ratio(running)
+                            ),
+                        )
+                        .with_element(format!("region {region}")),
+                    );
+                }
+            }
+            if let Some(l) = &lim.cross_slope {
+                let (m, lim_deg) = (slope_deg(cross), slope_deg(l.value));
+                if let Some(sev) = judge(m, lim_deg, Bound::AtMost, tolerance::SLOPE_DEG) {
+                    out.push(
+                        Finding::against(
+                            l,
+                            sev,
+                            m,
+                            lim_deg,
+                            "deg",
+                            at,
+                            format!("cross slope {m:.2}° ({}) on region {region}", ratio(cross)),
+                        )
+                        .with_element(format!("region {region}")),
+                    );
+                }
+            }
+        }
+        if let Some((s, at)) = steepest {
+            out.push(Finding::info(
+                "route/running slope",
+                "walk-surface region planes along the route (ramps excluded)",
+                slope_deg(s),
+                "deg",
+                at,
+                format!("steepest running slope off ramps {:.2}° ({})", slope_deg(s), ratio(s)),
+            ));
+        }
+    }
+}

@@ -1,0 +1,297 @@
+//! Stair risers and treads: heights, depths, uniformity.
+
+use glam::{DVec2, DVec3};
+use pointenv::Stair;
+
+use super::Criterion;
+use crate::context::Context;
+use crate::finding::{judge, Bound, Finding, Severity};
+use crate::rules::{tolerance, Limit};
+
+/// Step edges closer than this (m, horizontally) belong to one flight when no stair is in
+/// the model (two goings: a flight's nosings are a going apart).
+const FLIGHT_LINK_M: f64 = 0.75;
+
+/// A flight of steps the route climbs or descends.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Flight {
+    /// The model's stair, when the model names one.
+    pub stair: Option<usize>,
+    /// Riser heights (m) bottom to top, each with its location (the nosing's middle).
+    pub risers: Vec<(f64, DVec3)>,
+    /// Tread goings (m) bottom to top, each with its location.
+    pub goings: Vec<(f64, DVec3)>,
+    /// The route's step edges on it.
+    pub edges: Vec<u32>,
+}
+
+impl Flight {
+    /// How it is named in findings: `"stair 0"`, or `"steps"` when the model has none.
+    pub fn name(&self) -> String {
+        self.stair.map_or_else(|| "steps".to_string(), |s| format!("stair {s}"))
+    }
+}
+
+fn flight_of_stair(s: &Stair, ctx: &Context) -> Flight {
+    let risers = s
+        .riser_heights_m
+        .iter()
+        .enumerate()
+        .map(|(i, &h)| {
+            let at = s.nosings.get(i).map_or(DVec3::ZERO, |n| (n.a + n.b) * 0.5);
+            (h, at)
+        })
+        .collect();
+    let goings = s
+        .goings_m
+        .iter()
+        .enumerate()
+        .map(|(i, &g)| {
+            let at = s
+                .treads
+                .get(i)
+                .and_then(|&t| ctx.model.region(t))
+                .map_or(DVec3::ZERO, |r| r.centroid);
+            (g, at)
+        })
+        .collect();
+    Flight { stair: Some(s.id), risers, goings, edges: Vec::new() }
+}
+
+/// True when the step edge with regions `r` is a riser of stair `s`.
+fn is_riser_of(s: &Stair, r: [u32; 2]) -> bool {
+    let on = |x: u32| x == s.bottom || x == s.top || s.treads.contains(&x);
+    on(r[0]) && on(r[1])
+}
+
+/// The flights the route uses: the model's stairs whose risers the route crosses, and,
+/// for step edges no model stair owns, chains of at least two steps (risers from the
+/// regions' heights, goings from the tread regions' extent along the flight).
+pub fn route_flights(ctx: &Context) -> Vec<Flight> {
+    let edges: Vec<(u32, &routegraph::Edge)> = ctx
+        .plan
+        .map(|p| p.route.edges.iter().filter_map(|&e| ctx.graph.edge(e).map(|x| (e, x))).collect())
+        .unwrap_or_default();
+    let mut flights: Vec<Flight> = Vec::new();
+    let mut loose: Vec<(u32, &routegraph::Edge)> = Vec::new();
+    for &(id, e) in edges.iter().filter(|(_, e)| e.is_step()) {
+        match ctx.model.stairs().iter().find(|s| is_riser_of(s, e.regions)) {
+            Some(s) => match flights.iter_mut().find(|f| f.stair == Some(s.id)) {
+                Some(f) => f.edges.push(id),
+                None => {
+                    let mut f = flight_of_stair(s, ctx);
+                    f.edges.push(id);
+                    flights.push(f);
+                }
+            },
+            None => loose.push((id, e)),
+        }
+    }
+    // Chains of loose step edges.
+    let mid = |e: &routegraph::Edge| {
+        let (a, b) = (ctx.graph.node(e.a), ctx.graph.node(e.b));
+        match (a, b) {
+            (Some(a), Some(b)) => (a.position + b.position) * 0.5,
+            _ => DVec3::ZERO,
+        }
+    };
+    let mut chain: Vec<(u32, &routegraph::Edge)> = Vec::new();
+    let flush = |chain: &mut Vec<(u32, &routegraph::Edge)>, flights: &mut Vec<Flight>| {
+        if chain.len() >= 2 {
+            flights.push(flight_of_chain(ctx, chain, &mid));
+        }
+        chain.clear();
+    };
+    for (id, e) in loose {
+        if let Some(&(_, last)) = chain.last() {
+            if mid(last).truncate().distance(mid(e).truncate()) > FLIGHT_LINK_M {
+                flush(&mut chain, &mut flights);
+            }
+        }
+        chain.push((id, e));
+    }
+    flush(&mut chain, &mut flights);
+    flights
+}
+
+fn flight_of_chain(
+    ctx: &Context,
+    chain: &[(u32, &routegraph::Edge)],
+    mid: &dyn Fn(&routegraph::Edge) -> DVec3,
+) -> Flight {
+    let height = |r: u32| ctx.model.region(r).map(|r| r.height_m);
+    let dir = (mid(chain[chain.len() - 1].1) - mid(chain[0].1)).truncate().normalize_or_zero();
+    let risers = chain
+        .iter()
+        .map(|(_, e)| {
+            let h = match (height(e.regions[0]), height(e.regions[1])) {
+                (Some(a), Some(b)) => (a - b).abs(),
+                _ => e.step_m,
+            };
+            (h, mid(e))
+        })
+        .collect();
+    // Treads: the regions between consecutive risers.
+    let voxel = ctx.model.voxel_size();
+    let mut goings = Vec::new();
+    for w in chain.windows(2) {
+        let shared = w[0].1.regions.iter().find(|r| w[1].1.regions.contains(r));
+        if let (Some(&t), true) = (shared, dir != DVec2::ZERO) {
+            let (lo, hi) = ctx
+                .model
+                .region_footprint(t)
+                .map(|c| c.dot(dir))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+            if lo.is_finite() {
+                let at = ctx.model.region(t).map_or(mid(w[0].1), |r| r.centroid);
+                goings.push((hi - lo + voxel, at));
+            }
+        }
+    }
+    Flight { stair: None, risers, goings, edges: chain.iter().map(|c| c.0).collect() }
+}
+
+/// Stair risers (range, uniformity) and treads (depth, uniformity) of the flights the
+/// route uses (or, with `all`, of every stair in the model).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Stairs {
+    /// Judge every stair of the model, not only those on the route (whole-building mode).
+    pub all: bool,
+}
+
+fn worst(values: &[(f64, DVec3)], larger: bool) -> Option<(usize, f64, DVec3)> {
+    values
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.0.is_finite())
+        .max_by(|a, b| if larger { a.1 .0.total_cmp(&b.1 .0) } else { b.1 .0.total_cmp(&a.1 .0) })
+        .map(|(i, v)| (i, v.0, v.1))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn check(
+    out: &mut Vec<Finding>,
+    limit: &Limit,
+    bound: Bound,
+    values: &[(f64, DVec3)],
+    what: &str,
+    flight: &str,
+    guidance: bool,
+) {
+    let Some((i, v, at)) = worst(values, bound == Bound::AtMost) else { return };
+    let tol = if what == "riser" { tolerance::HEIGHT_M } else { tolerance::LENGTH_M };
+    if let Some(mut sev) = judge(v, limit.value, bound, tol) {
+        if guidance {
+            sev = Severity::Warning;
+        }
+        let cmp = if bound == Bound::AtMost { "above" } else { "below" };
+        out.push(
+            Finding::against(
+                limit,
+                sev,
+                v,
+                limit.value,
+                "m",
+                at,
+                format!(
+                    "{flight} {what} {i}: {:.0} mm, {cmp} the {:.0} mm limit",
+                    v * 1000.0,
+                    limit.value * 1000.0
+                ),
+            )
+            .with_element(format!("{flight} {what} {i}")),
+        );
+    }
+}
+
+/// Judges one flight.
+pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
+    let lim = ctx.limits();
+    let name = f.name();
+    let at = f.risers.first().map_or(DVec3::ZERO, |r| r.1);
+    let range = |v: &[(f64, DVec3)]| {
+        v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x.0), h.max(x.0)))
+    };
+    let (rlo, rhi) = range(&f.risers);
+    let (glo, ghi) = range(&f.goings);
+    out.push(
+        Finding::info(
+            "stair/risers",
+            if f.stair.is_some() {
+                "the environment model's stair (pointenv)"
+            } else {
+                "route step edges: region heights and tread extents"
+            },
+            rhi,
+            "m",
+            at,
+            format!(
+                "{name}: {} risers {:.0}–{:.0} mm, goings {}",
+                f.risers.len(),
+                rlo * 1000.0,
+                rhi * 1000.0,
+                if glo.is_finite() {
+                    format!("{:.0}–{:.0} mm", glo * 1000.0, ghi * 1000.0)
+                } else {
+                    "unknown".into()
+                }
+            ),
+        )
+        .with_element(name.clone()),
+    );
+    check(out, &lim.riser_max, Bound::AtMost, &f.risers, "riser", &name, false);
+    if let Some(l) = &lim.riser_min {
+        check(out, l, Bound::AtLeast, &f.risers, "riser", &name, false);
+    }
+    check(out, &lim.tread_min, Bound::AtLeast, &f.goings, "tread", &name, false);
+    if let Some(l) = &lim.guidance_riser_max {
+        check(out, l, Bound::AtMost, &f.risers, "riser", &name, true);
+    }
+    if let Some(l) = &lim.guidance_tread_min {
+        check(out, l, Bound::AtLeast, &f.goings, "tread", &name, true);
+    }
+    for (what, v, lo, hi, tol) in [
+        ("risers", &f.risers, rlo, rhi, tolerance::HEIGHT_M),
+        ("treads", &f.goings, glo, ghi, tolerance::LENGTH_M),
+    ] {
+        if v.len() < 2 {
+            continue;
+        }
+        let spread = hi - lo;
+        if let Some(sev) = judge(spread, lim.uniformity.value, Bound::AtMost, tol) {
+            let at = worst(v, true).map_or(at, |w| w.2);
+            out.push(
+                Finding::against(
+                    &lim.uniformity,
+                    sev,
+                    spread,
+                    lim.uniformity.value,
+                    "m",
+                    at,
+                    format!("{name} {what} differ by {:.0} mm", spread * 1000.0),
+                )
+                .with_element(format!("{name} {what}")),
+            );
+        }
+    }
+}
+
+impl Criterion for Stairs {
+    fn name(&self) -> &'static str {
+        "stairs"
+    }
+
+    fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
+        let mut flights = route_flights(ctx);
+        if self.all {
+            for s in ctx.model.stairs() {
+                if !flights.iter().any(|f| f.stair == Some(s.id)) {
+                    flights.push(flight_of_stair(s, ctx));
+                }
+            }
+        }
+        for f in &flights {
+            judge_flight(ctx, f, out);
+        }
+    }
+}

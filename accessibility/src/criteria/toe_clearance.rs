@@ -1,0 +1,85 @@
+//! The smallest toe clearance of the swing foot over floors, treads and nosings.
+
+use dhm::WorldTransforms;
+use glam::DVec3;
+use pointenv::WalkSurface;
+
+use super::Criterion;
+use crate::context::Context;
+use crate::finding::{Finding, Severity};
+
+/// The swing phase window searched (step phase φ, SPEC B5): after toe-off and before the
+/// heel comes down at φ = 1; minimum toe clearance falls in mid-swing (Winter 1992, "Foot
+/// trajectory in human gait", Phys. Ther. 72(1)). gait keeps the swing toes on the floor
+/// in early swing (they may slide there until about φ = 0.35), so the window starts at 0.4.
+const SWING_WINDOW: (f64, f64) = (0.4, 0.9);
+/// Column heights carry a few millimetres of scan noise: a toe this little below the
+/// surface is on it, not into it (m).
+const CONTACT_TOLERANCE_M: f64 = 0.005;
+/// A surface up to this far above the toe still counts as under it (m): a toe dipping
+/// into a tread or a nosing gives a negative clearance.
+const PENETRATION_M: f64 = 0.05;
+
+/// The smallest vertical distance between the swing toe tip and the walk surface under it,
+/// over the walk's mid-swing frames: (clearance m, location, step index).
+///
+/// When gait reports its own toe clearance figures, prefer them; this reads the frames.
+pub fn min_toe_clearance(ctx: &Context) -> Option<(f64, DVec3, usize)> {
+    let (walk, body) = (ctx.walk?, ctx.body?);
+    let sk = body.skeleton();
+    let per = gait::FRAMES_PER_STEP;
+    let lo = (SWING_WINDOW.0 * per as f64) as usize;
+    let hi = (SWING_WINDOW.1 * per as f64) as usize;
+    let mut world = WorldTransforms::default();
+    let mut best: Option<(f64, DVec3, usize)> = None;
+    for (k, step) in walk.steps.iter().enumerate() {
+        for i in lo..=hi {
+            let Some(pose) = walk.motion.poses.get(1 + k * per + i - 1) else { break };
+            sk.forward_kinematics(pose, &mut world);
+            let toe = world.toe_tip(step.side);
+            if !toe.is_finite() {
+                continue;
+            }
+            let Some(s) = ctx.model.support_below(toe, PENETRATION_M) else { continue };
+            let clear = toe.z - s.z;
+            if best.is_none_or(|b| clear < b.0) {
+                best = Some((clear, toe, k));
+            }
+        }
+    }
+    best
+}
+
+/// The smallest toe clearance (info), a warning where the toe would touch a surface.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ToeClearance;
+
+impl Criterion for ToeClearance {
+    fn name(&self) -> &'static str {
+        "toe clearance"
+    }
+
+    fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
+        // (when gait's Walk carries `min_toe_clearance_m`, report that figure here)
+        let Some((clear, at, step)) = min_toe_clearance(ctx) else { return };
+        let mut f = Finding::info(
+            "walk/toe clearance",
+            "swing toe tip above the walk surface in mid-swing (φ 0.4–0.9); healthy adults' \
+             minimum toe clearance is about 1.3 cm (Winter 1992)",
+            clear,
+            "m",
+            at,
+            format!("smallest toe clearance {:.0} mm (step {step})", clear * 1000.0),
+        )
+        .with_element(format!("step {step}"));
+        if clear < -CONTACT_TOLERANCE_M {
+            f.severity = Severity::Warning;
+            f.limit = Some(0.0);
+            f.message = format!(
+                "the swing toe touches the surface by {:.0} mm (step {step}): a trip",
+                -clear * 1000.0
+            );
+        }
+        out.push(f);
+    }
+}

@@ -1,0 +1,253 @@
+//! Who walks (or rolls): the evaluation profiles.
+
+use dhm::{Body, Sex};
+use gait::{Speed, WalkOptions, Walker};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// Stature of the adult profile (m): about the mean of US adult men, 175.4 cm in NHANES
+/// 2015–2018 (Fryar et al. 2021, National Health Statistics Reports), rounded.
+pub const ADULT_STATURE_M: f64 = 1.75;
+/// Stature of the elderly profile (m): about the mean of US women aged 60 and over,
+/// 158–159 cm in NHANES 2015–2018 (Fryar et al. 2021), rounded.
+pub const ELDERLY_STATURE_M: f64 = 1.58;
+/// Stature of the child profile (m): the 50th percentile of stature-for-age at 7 years,
+/// about 122 cm (CDC 2000 growth charts, boys and girls alike within 1 cm).
+pub const CHILD_STATURE_M: f64 = 1.22;
+/// θ_turn^max of the adult and child profiles: the paper's runs use 40° a step (SPEC B2).
+pub const ADULT_MAX_TURN_DEG: f64 = 40.0;
+/// θ_turn^max of the elderly profile: older adults turn in more, smaller steps (Thigpen et
+/// al. 2000, "Turning difficulty characteristics of adults aged 65 years or older", Phys.
+/// Ther. 80(12): more steps and a slower turn through 180°); 30° a step is this project's
+/// reading of that, not a measured value.
+pub const ELDERLY_MAX_TURN_DEG: f64 = 30.0;
+/// The wheelchair's footprint, width × length (m): the 800 × 1300 mm of the issue, about
+/// the ISO 7193 manual wheelchair envelope (max. 700 × 1200 mm) with room for the hands;
+/// the route graph's `Profile::wheelchair()` uses the same 0.4 m half-width.
+pub const WHEELCHAIR_FOOTPRINT_M: [f64; 2] = [0.8, 1.3];
+/// Half-width of the child profile for routing (m): shoulder breadth of a 7-year-old is
+/// about 0.27 m (CDC/NHANES anthropometry, rounded), plus arm swing: 0.2 m.
+pub const CHILD_HALF_WIDTH_M: f64 = 0.2;
+
+/// The kinds of profile.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ProfileKind {
+    /// An adult walker.
+    Adult,
+    /// An older walker: slower, shorter steps, smaller turns.
+    Elderly,
+    /// A child of about 7 years.
+    Child,
+    /// A wheelchair user: no walk, route-level criteria only.
+    Wheelchair,
+}
+
+/// How a walker climbs stairs (a hint: gait does not take it yet).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StairPattern {
+    /// One foot a tread (step-over-step).
+    StepOverStep,
+    /// Both feet on each tread (step-to), as many older people climb.
+    StepTo,
+}
+
+/// A profile: the body, its gait and how it may route.
+///
+/// ```
+/// use accessibility::Profile;
+/// let p = Profile::from_name("elderly")?;
+/// assert!(p.walks && p.max_turn_deg < Profile::adult().max_turn_deg);
+/// let chair = Profile::wheelchair();
+/// assert!(!chair.walks && chair.route_profile().max_step_m == 0.0);
+/// # Ok::<(), accessibility::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Profile {
+    /// Name for reports.
+    pub name: String,
+    /// What kind.
+    pub kind: ProfileKind,
+    /// Stature (m), for the digital human.
+    pub stature_m: f64,
+    /// Sex, for the body's segment proportions.
+    pub sex: Sex,
+    /// Body mass (kg); `None`: from the body mass index default.
+    pub mass_kg: Option<f64>,
+    /// Gait speed class of the keyframe database.
+    pub speed: Speed,
+    /// θ_turn^max, degrees a step.
+    pub max_turn_deg: f64,
+    /// How it climbs stairs.
+    pub stair_pattern: StairPattern,
+    /// Whether it walks (a digital human is simulated); `false`: route-level criteria only.
+    pub walks: bool,
+    /// Footprint width × length (m) for a wheeled profile, used for widths and turning.
+    pub footprint_m: Option<[f64; 2]>,
+    /// The route graph profile it routes with.
+    pub route: routegraph::Profile,
+}
+
+impl Profile {
+    /// An adult: 1.75 m man, free speed, 40° turns.
+    pub fn adult() -> Profile {
+        Profile {
+            name: "adult".into(),
+            kind: ProfileKind::Adult,
+            stature_m: ADULT_STATURE_M,
+            sex: Sex::Male,
+            mass_kg: None,
+            speed: Speed::Free,
+            max_turn_deg: ADULT_MAX_TURN_DEG,
+            stair_pattern: StairPattern::StepOverStep,
+            walks: true,
+            footprint_m: None,
+            route: routegraph::Profile::adult(),
+        }
+    }
+
+    /// An older person: 1.58 m woman, the database's slow speed (Schwartz et al. 2008's
+    /// "slow" class: slower and shorter steps), 30° turns, step-to on stairs.
+    pub fn elderly() -> Profile {
+        Profile {
+            name: "elderly".into(),
+            kind: ProfileKind::Elderly,
+            stature_m: ELDERLY_STATURE_M,
+            sex: Sex::Female,
+            speed: Speed::Slow,
+            max_turn_deg: ELDERLY_MAX_TURN_DEG,
+            stair_pattern: StairPattern::StepTo,
+            route: routegraph::Profile { name: "elderly".into(), ..routegraph::Profile::adult() },
+            ..Profile::adult()
+        }
+    }
+
+    /// A child of about 7: 1.22 m, free speed.
+    pub fn child() -> Profile {
+        Profile {
+            name: "child".into(),
+            kind: ProfileKind::Child,
+            stature_m: CHILD_STATURE_M,
+            route: routegraph::Profile {
+                name: "child".into(),
+                half_width_m: CHILD_HALF_WIDTH_M,
+                ..routegraph::Profile::adult()
+            },
+            ..Profile::adult()
+        }
+    }
+
+    /// A wheelchair user: 800 × 1300 mm, no steps, slopes up to 1:10 (the route graph's
+    /// wheelchair profile); no walk is simulated.
+    pub fn wheelchair() -> Profile {
+        Profile {
+            name: "wheelchair".into(),
+            kind: ProfileKind::Wheelchair,
+            walks: false,
+            footprint_m: Some(WHEELCHAIR_FOOTPRINT_M),
+            route: routegraph::Profile::wheelchair(),
+            ..Profile::adult()
+        }
+    }
+
+    /// Names of the presets.
+    pub const PRESETS: [&'static str; 4] = ["adult", "elderly", "child", "wheelchair"];
+
+    /// The preset named `name`, case-insensitively.
+    ///
+    /// # Errors
+    /// [`Error::UnknownProfile`].
+    pub fn from_name(name: &str) -> Result<Profile> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "adult" | "walker" => Ok(Profile::adult()),
+            "elderly" | "older" | "senior" => Ok(Profile::elderly()),
+            "child" => Ok(Profile::child()),
+            "wheelchair" | "wheelchair-user" => Ok(Profile::wheelchair()),
+            _ => Err(Error::UnknownProfile(name.to_string())),
+        }
+    }
+
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`Error::InvalidProfile`] naming the field.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &'static str, value: f64, reason: &'static str| {
+            Err(Error::InvalidProfile { profile: self.name.clone(), field, value, reason })
+        };
+        let (lo, hi) = dhm::body::STATURE_RANGE;
+        if !(self.stature_m >= lo && self.stature_m <= hi) {
+            return bad("stature_m", self.stature_m, "must be a finite stature of 0.5–2.8 m");
+        }
+        if let Some(m) = self.mass_kg {
+            let (lo, hi) = dhm::body::MASS_RANGE;
+            if !(m >= lo && m <= hi) {
+                return bad("mass_kg", m, "must be a finite mass of 5–400 kg");
+            }
+        }
+        if !(self.max_turn_deg > 0.0 && self.max_turn_deg <= 180.0) {
+            return bad("max_turn_deg", self.max_turn_deg, "must be in (0, 180] degrees");
+        }
+        if let Some([w, l]) = self.footprint_m {
+            if !(w > 0.0 && w < 5.0) {
+                return bad("footprint_m[0]", w, "must be a positive width below 5 m");
+            }
+            if !(l > 0.0 && l < 10.0) {
+                return bad("footprint_m[1]", l, "must be a positive length below 10 m");
+            }
+        }
+        let r = &self.route;
+        if !(r.half_width_m >= 0.0 && r.half_width_m < 5.0) {
+            return bad("route.half_width_m", r.half_width_m, "must be in [0, 5) m");
+        }
+        if !(r.max_step_m >= 0.0 && r.max_step_m.is_finite()) {
+            return bad("route.max_step_m", r.max_step_m, "must be finite and not negative");
+        }
+        if !(r.max_grade >= 0.0 && r.max_grade.is_finite()) {
+            return bad("route.max_grade", r.max_grade, "must be finite and not negative");
+        }
+        Ok(())
+    }
+
+    /// The route graph profile to route with.
+    pub fn route_profile(&self) -> routegraph::Profile {
+        self.route.clone()
+    }
+
+    /// The width the profile needs (m): the footprint's width, or twice the route
+    /// half-width.
+    pub fn width_m(&self) -> f64 {
+        self.footprint_m.map_or(2.0 * self.route.half_width_m, |f| f[0])
+    }
+
+    /// The digital human's body.
+    ///
+    /// # Errors
+    /// [`Error::InvalidProfile`]; [`Error::Body`].
+    pub fn body(&self) -> Result<Body> {
+        self.validate()?;
+        Ok(Body::new(self.stature_m, self.sex, self.mass_kg)?)
+    }
+
+    /// The walk options: θ_turn^max from the profile, the largest step from its route
+    /// profile, the rest gait's defaults.
+    pub fn walk_options(&self) -> WalkOptions {
+        // StairPattern: gait has no step-to option yet; when it has one, set it here from
+        // `self.stair_pattern`.
+        WalkOptions {
+            max_turn: self.max_turn_deg.to_radians(),
+            max_step_height: self.route.max_step_m.max(0.2),
+            ..WalkOptions::default()
+        }
+    }
+
+    /// The walker (bundled keyframes at the profile's speed).
+    ///
+    /// # Errors
+    /// As [`body`](Self::body); [`Error::Gait`].
+    pub fn walker(&self) -> Result<Walker> {
+        Ok(Walker::with_bundled(self.body()?, self.speed)?)
+    }
+}

@@ -1,0 +1,127 @@
+//! `scanwalk evaluate` and `scanwalk model --json` end to end, through the built binary.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use serde_json::Value;
+
+fn scanwalk(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_scanwalk")).args(args).output().expect("run");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("scanwalk-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+#[test]
+fn evaluate_json_has_the_documented_keys_and_writes_its_report() {
+    let dir = temp_dir("evaluate");
+    let report = dir.join("report");
+    let (code, out, err) = scanwalk(&[
+        "evaluate",
+        "--points",
+        "600000",
+        "--profile",
+        "wheelchair",
+        "--json",
+        "--report",
+        report.to_str().expect("path"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    for key in
+        ["reachable", "steps", "path_length_m", "walk_time_s", "min_clear_width_m", "findings"]
+    {
+        assert!(v.get(key).is_some(), "missing `{key}` in {out}");
+    }
+    let seconds = v["seconds"].as_object().expect("seconds");
+    let stages: Vec<&str> = seconds.keys().map(String::as_str).collect();
+    assert_eq!(stages.first(), Some(&"synth"), "{stages:?}");
+    assert!(stages.contains(&"graph") && stages.contains(&"route"), "{stages:?}");
+    for f in v["findings"].as_array().expect("findings") {
+        for key in ["rule", "source", "severity", "measured", "limit", "location"] {
+            assert!(f.get(key).is_some(), "finding without `{key}`: {f}");
+        }
+    }
+    for file in ["report.json", "summary.txt", "plan_wheelchair_storey0.png"] {
+        assert!(report.join(file).is_file(), "no {file} in the report");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn model_json_lists_stairs_and_ramps() {
+    let dir = temp_dir("model");
+    let cloud = dir.join("office.ply");
+    let path = cloud.to_str().expect("path");
+    let (code, _, err) =
+        scanwalk(&["synth", "office", "--points", "1500000", "--seed", "3", "--out", path]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = scanwalk(&["model", path, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    let stairs = v["stairs"].as_array().expect("stairs");
+    assert_eq!(stairs.len(), 1, "{}", v["stairs"]);
+    let s = &stairs[0];
+    assert_eq!(s["risers"].as_u64(), Some(17));
+    for h in s["riser_heights_m"].as_array().expect("riser heights") {
+        assert!((h.as_f64().expect("number") - 0.17).abs() < 0.01, "riser {h}");
+    }
+    assert!(s["goings_m"].is_array() && s["width_m"].is_number());
+    let ramps = v["ramps"].as_array().expect("ramps");
+    assert!(!ramps.is_empty());
+    for r in ramps {
+        for key in ["slope_deg", "rise_m", "length_m"] {
+            assert!(r[key].is_number(), "ramp without `{key}`: {r}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_evaluate_input_is_one_line_and_exit_code_2() {
+    let cases: [&[&str]; 5] = [
+        &["evaluate", "/nonexistent/cloud.ply", "--from", "0,0,0", "--to", "1,1,0"],
+        &["evaluate", "--points", "200000", "--rules", "iso"],
+        &["evaluate", "--points", "200000", "--profile", "robot"],
+        &["evaluate", "--points", "200000", "--from", "nan,0,0", "--to", "top"],
+        &["evaluate", "--points", "200000", "--from", "entrance"],
+    ];
+    for args in cases {
+        let (code, out, err) = scanwalk(args);
+        assert_eq!(code, 2, "{args:?}: {out} {err}");
+        let last = err.trim().lines().last().unwrap_or("");
+        assert!(last.starts_with("scanwalk: "), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn whole_building_mode_gives_a_row_per_place_and_profile() {
+    let dir = temp_dir("building");
+    let report = dir.join("report");
+    let (code, out, err) = scanwalk(&[
+        "evaluate",
+        "--building",
+        "--points",
+        "600000",
+        "--profile",
+        "wheelchair",
+        "--json",
+        "--report",
+        report.to_str().expect("path"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    let rows = v["rows"].as_array().expect("rows");
+    assert!(rows.len() > 10, "{} rows", rows.len());
+    assert!(rows.iter().all(|r| r["profile"] == "wheelchair"));
+    assert!(report.join("building.txt").is_file() && report.join("building.json").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
