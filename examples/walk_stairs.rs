@@ -77,19 +77,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // 3. The walker: a 1.70 m man at free speed, the bundled keyframes.
     let walker = Walker::with_bundled(Body::new(1.70, Sex::Male, None)?, Speed::Free)?;
-    let options = WalkOptions::default();
+    let options =
+        WalkOptions { step_scales: vec![1.0, 0.8, 0.6, 0.4, 0.25, 0.15], ..WalkOptions::default() };
+    // Up the ramp the walker avoids steps (the stair beside it is shorter).
+    let step_free = Profile { name: "adult, no steps".into(), max_step_m: 0.0, ..Profile::adult() };
     let walks = [
-        ("stair_up", "stair_bottom", "stair_top"),
-        ("stair_down", "stair_top", "stair_bottom"),
-        ("ramp_up", "ramp_bottom", "ramp_top"),
+        ("stair_up", "stair_bottom", "stair_top", Profile::adult()),
+        ("stair_down", "stair_top", "stair_bottom", Profile::adult()),
+        ("ramp_up", "ramp_bottom", "ramp_top", step_free),
     ];
-    for (name, from, to) in walks {
+    for (name, from, to, route_profile) in walks {
         let planned = plan_route(
             &model,
             &graph,
             place(from)?,
             place(to)?,
-            &Profile::adult(),
+            &route_profile,
             &PlanOptions::default(),
         );
         // a route the model cannot give (a place off its surfaces) is reported, not fatal

@@ -646,14 +646,9 @@ impl Walker {
         }
         let sk = self.body.skeleton();
         let x_hs = leg_points_of(sk, &state.pose, state.swing).heel;
-        let origin = match options.steer_from {
-            SteerFrom::FeetMidpoint => 0.5 * (x_hs + state.stance_heel),
-            SteerFrom::Pelvis => state.pose.root_position,
-        };
-        let to_target = (reach_target - origin).truncate();
-        let desired =
-            if to_target.length() > 1e-9 { to_target.y.atan2(to_target.x) } else { state.heading };
-        let turn = wrap(desired - state.heading).clamp(-options.max_turn, options.max_turn);
+        let turn = self
+            .wanted_turn(state, reach_target, options)
+            .clamp(-options.max_turn, options.max_turn);
         let heading = state.heading + turn;
         let v = DVec2::new(heading.cos(), heading.sin());
         let stance_z = state.stance_heel.z;
@@ -882,6 +877,20 @@ impl Walker {
         Ok((posture, contact))
     }
 
+    /// The turn toward `reach_target` before clamping to θ_turn^max (radians, + left),
+    /// measured from where [`WalkOptions::steer_from`] says.
+    fn wanted_turn(&self, state: &WalkState, reach_target: DVec3, options: &WalkOptions) -> f64 {
+        let x_hs = leg_points_of(self.body.skeleton(), &state.pose, state.swing).heel;
+        let origin = match options.steer_from {
+            SteerFrom::FeetMidpoint => 0.5 * (x_hs + state.stance_heel),
+            SteerFrom::Pelvis => state.pose.root_position,
+        };
+        let to_target = (reach_target - origin).truncate();
+        let desired =
+            if to_target.length() > 1e-9 { to_target.y.atan2(to_target.x) } else { state.heading };
+        wrap(desired - state.heading)
+    }
+
     /// One step (B2–B5) toward `reach_target` (B1 is the caller's: see
     /// [`walk`](Self::walk)). Tries the step lengths of `options.step_scales` in turn until
     /// one has a foothold the heel reaches; otherwise the walker stops, with the reason.
@@ -900,7 +909,20 @@ impl Walker {
         let mut timings = StageTimings::default();
         let mut first_probe = None;
         let mut unreachable: Option<(DVec3, f64)> = None;
-        for &scale in &options.step_scales {
+        // A corner sharper than θ_turn^max cannot be turned in one step: the walker shortens
+        // the step by θ_turn^max / θ_wanted (never below the shortest step scale), so the
+        // next steps turn on a smaller radius (r = stride / (2 sin(θ/2))) instead of
+        // overshooting the corner: on a switchback landing a full stride lands off it.
+        let wanted = self.wanted_turn(state, reach_target, options).abs();
+        let shortest = options.step_scales.iter().copied().fold(f64::INFINITY, f64::min);
+        let corner_cap = if wanted > options.max_turn {
+            (options.max_turn / wanted).max(shortest)
+        } else {
+            f64::INFINITY
+        };
+        let mut scales: Vec<f64> = options.step_scales.iter().map(|&s| s.min(corner_cap)).collect();
+        scales.dedup();
+        for scale in scales {
             let t = Instant::now();
             let search = self.foothold(surface, foothold, state, reach_target, scale, options)?;
             timings.b2 += t.elapsed().as_secs_f64();
