@@ -1,6 +1,7 @@
 //! Who walks (or rolls): the evaluation profiles.
 
 use dhm::{Body, Sex};
+pub use gait::StairPattern;
 use gait::{Speed, WalkOptions, Walker};
 use serde::{Deserialize, Serialize};
 
@@ -42,16 +43,6 @@ pub enum ProfileKind {
     Child,
     /// A wheelchair user: no walk, route-level criteria only.
     Wheelchair,
-}
-
-/// How a walker climbs stairs (a hint: gait does not take it yet).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum StairPattern {
-    /// One foot a tread (step-over-step).
-    StepOverStep,
-    /// Both feet on each tread (step-to), as many older people climb.
-    StepTo,
 }
 
 /// A profile: the body, its gait and how it may route.
@@ -101,7 +92,7 @@ impl Profile {
             mass_kg: None,
             speed: Speed::Free,
             max_turn_deg: ADULT_MAX_TURN_DEG,
-            stair_pattern: StairPattern::StepOverStep,
+            stair_pattern: StairPattern::StepOver,
             walks: true,
             footprint_m: None,
             route: routegraph::Profile::adult(),
@@ -234,10 +225,9 @@ impl Profile {
     /// The walk options: θ_turn^max from the profile, the largest step from its route
     /// profile, the rest gait's defaults.
     pub fn walk_options(&self) -> WalkOptions {
-        // StairPattern: gait has no step-to option yet; when it has one, set it here from
-        // `self.stair_pattern`.
         WalkOptions {
             max_turn: self.max_turn_deg.to_radians(),
+            stair_pattern: self.stair_pattern,
             max_step_height: self.route.max_step_m.max(0.2),
             ..WalkOptions::default()
         }

@@ -60,7 +60,7 @@ impl Criterion for ToeClearance {
     }
 
     fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
-        // (when gait's Walk carries `min_toe_clearance_m`, report that figure here)
+        nosing_clearance(ctx, out);
         let Some((clear, at, step)) = min_toe_clearance(ctx) else { return };
         let mut f = Finding::info(
             "walk/toe clearance",
@@ -82,4 +82,35 @@ impl Criterion for ToeClearance {
         }
         out.push(f);
     }
+}
+
+/// Over stair nosings, gait's own figure: per stair step, the least height of the swing
+/// toe tip and ball above the surface under them while they pass over the nosing.
+fn nosing_clearance(ctx: &Context, out: &mut Vec<Finding>) {
+    let Some(walk) = ctx.walk else { return };
+    let worst = walk
+        .steps
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.stair.is_some() && s.toe_clearance_m.is_finite())
+        .min_by(|a, b| a.1.toe_clearance_m.total_cmp(&b.1.toe_clearance_m));
+    let Some((k, step)) = worst else { return };
+    let clear = step.toe_clearance_m;
+    let mut f = Finding::info(
+        "walk/toe clearance over nosings",
+        "gait: swing toe tip and ball above the surface under them over each nosing passed; \
+         people keep about 3–5 cm on stairs (Hamel et al. 2005)",
+        clear,
+        "m",
+        step.heel_strike,
+        format!("smallest toe clearance over a nosing {:.0} mm (step {k})", clear * 1000.0),
+    )
+    .with_element(format!("step {k}"));
+    if clear <= 0.0 {
+        f.severity = Severity::Warning;
+        f.limit = Some(0.0);
+        f.message =
+            format!("the swing toe catches a nosing by {:.0} mm (step {k})", -clear * 1000.0);
+    }
+    out.push(f);
 }
