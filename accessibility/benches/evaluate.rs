@@ -4,7 +4,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use accessibility::{evaluate, Context, Evaluator, Profile, RuleSet};
+use accessibility::{evaluate, evaluate_many, Context, Evaluator, Pair, Profile, RuleSet};
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::DVec3;
 use pointenv::EnvironmentBuilder;
@@ -13,8 +13,8 @@ use routegraph::{plan_route, GraphParams, PlanOptions, RouteGraph};
 fn bench(c: &mut Criterion) {
     let (cloud, truth) = pointenv::synth::office(2_000_000, 1).expect("office");
     let model = EnvironmentBuilder::default().build(&cloud).expect("model");
-    let graph =
-        RouteGraph::build(&model, &GraphParams::for_environment(model.params())).expect("graph");
+    let params = GraphParams::for_environment(model.params());
+    let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs()).expect("graph");
     let place = |n: &str| DVec3::from_array(truth.places[n]);
     let (a, b) = (place("corridor_g"), place("room_s3"));
     let adult = Evaluator::new(Profile::adult(), RuleSet::Ada2010).expect("evaluator");
@@ -71,6 +71,27 @@ fn bench(c: &mut Criterion) {
     c.bench_function("criteria only (adult corridor_g → room_s3)", |bn| {
         bn.iter(|| black_box(evaluate(&ctx, &criteria)))
     });
+
+    // Whole-building mode: every named place to the entrance, all four profiles, in
+    // parallel (rayon) on the machine's cores.
+    let entrance = place("entrance");
+    let pairs: Vec<Pair> = truth
+        .places
+        .iter()
+        .filter(|(name, _)| name.as_str() != "entrance")
+        .map(|(name, p)| Pair { name: name.clone(), from: DVec3::from_array(*p), to: entrance })
+        .collect();
+    let profiles = [Profile::adult(), Profile::elderly(), Profile::child(), Profile::wheelchair()];
+    let walks = pairs.len() * profiles.len();
+    let mut group = c.benchmark_group("whole_building");
+    group.sample_size(10);
+    group.bench_function(format!("{walks} evaluations (places → entrance × 4 profiles)"), |bn| {
+        bn.iter(|| {
+            let t = evaluate_many(&model, &graph, &pairs, &profiles, RuleSet::Ada2010);
+            black_box(t.expect("table").rows.len())
+        })
+    });
+    group.finish();
 }
 
 criterion_group! {
