@@ -1,6 +1,8 @@
-//! `scanwalk evaluate` end to end on the 7 M-point synthetic office, entrance → top (about
-//! 50 m, both storeys): read the PLY file, build the model and the route graph, route,
-//! walk, run the criteria, write the report folder. Adult profile, ADA 2010 rules.
+//! `scanwalk evaluate` end to end on the 7 M-point synthetic office, platform → room_un1
+//! (the 50 m route: down the steep ramp, along the ground-floor corridor, up the
+//! stair, through the upper corridor to a 0.75 m door; about 50 m walked): read the PLY
+//! file, build the model and the route graph, route, walk, run the criteria, write the
+//! report folder. Adult profile, ADA 2010 rules.
 //!
 //! `cargo bench --bench evaluate` (SCANWALK_BENCH_POINTS changes the size; default 7 M).
 
@@ -27,7 +29,7 @@ fn end_to_end(c: &mut Criterion) {
         return;
     }
     drop(cloud);
-    let [from, to] = ["entrance", "top"].map(|p| glam::DVec3::from_array(truth.places[p]));
+    let [from, to] = ["platform", "room_un1"].map(|p| glam::DVec3::from_array(truth.places[p]));
     let report = dir.join("report");
 
     let mut group = c.benchmark_group("evaluate");

@@ -304,7 +304,7 @@ impl Evaluator {
         let reason = route_error.map(str::to_string).or_else(|| {
             walk.as_ref().filter(|w| !w.reached).map(|w| {
                 w.stop.as_ref().map_or("the walk stopped short".to_string(), |s| {
-                    crate::criteria::describe_stop(s).1
+                    crate::criteria::describe_stop(s, model.stairs()).1
                 })
             })
         });

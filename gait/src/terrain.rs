@@ -52,6 +52,24 @@ pub struct Profile {
 }
 
 impl Profile {
+    /// Drop notches and ridges narrower than `width` m: a riser followed within `width` by
+    /// one of the other sign back to about the same height (a scanned nosing's ragged
+    /// columns, or the stance heel's own nosing under the scan's start) is no step.
+    pub fn drop_notches(&mut self, width: f64) {
+        let mut i = 0;
+        while i + 1 < self.risers.len() {
+            let (a, b) = (self.risers[i], self.risers[i + 1]);
+            let opposite = a.rise() * b.rise() < 0.0;
+            let back = (b.to - a.from).abs() < RISER_MIN;
+            if opposite && back && b.distance - a.distance < width {
+                self.risers.drain(i..i + 2);
+                i = i.saturating_sub(1);
+            } else {
+                i += 1;
+            }
+        }
+    }
+
     /// The profile seen from `by` m further back along its direction.
     pub fn shift(&mut self, by: f64) {
         for r in &mut self.risers {

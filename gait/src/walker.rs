@@ -108,6 +108,11 @@ pub struct WalkOptions {
     pub stair_clearance_m: f64,
 }
 
+/// The shallowest tread a stair can have, m: below every building code's least going (the
+/// Japanese Building Standard Law's 15 cm for some private stairs, Order Art. 23; ADA
+/// §504.2 asks 280 mm); two edges closer than this are one ragged scanned nosing.
+const MIN_TREAD: f64 = 0.12;
+
 /// How a stair is walked.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StairPattern {
@@ -716,6 +721,7 @@ impl Walker {
             options.max_step_height,
         );
         profile.shift(start);
+        profile.drop_notches(MIN_TREAD);
         if riser_in_reach(&profile, fwd, foot).is_some() {
             let r = profile.risers[0];
             if r.rise().abs() > options.max_step_height {
@@ -725,8 +731,10 @@ impl Walker {
                 });
                 return Ok(search);
             }
-            let depth = profile.risers.get(1).map(|n| n.distance - r.distance);
-            let next_up = profile.risers.get(1).filter(|n| n.rise() > 0.0).map(|n| {
+            // The next riser: edges closer than a tread can be are a ragged scanned nosing.
+            let next = profile.risers.iter().skip(1).find(|n| n.distance - r.distance >= MIN_TREAD);
+            let depth = next.map(|n| n.distance - r.distance);
+            let next_up = next.filter(|n| n.rise() > 0.0).map(|n| {
                 let from = (line + r.distance * v).extend(n.from);
                 // the highest surface within the riser plus the step threshold above the tread
                 let (reach, depth) = (n.rise() + RISER_MIN, n.distance - r.distance);

@@ -39,12 +39,7 @@ fn a_stair_of_other_risers_and_goings() {
     check_stair(&m, &t, "riser 0.16 going 0.28");
 }
 
-// KNOWN GAP: at 1 M points (and 2 M) some treads seen at a grazing angle are missing from W
-// (their points' normals take in the riser, so they are no walk-surface candidates), and
-// the chain breaks (risers 0.10 or 0.22 with going 0.22, riser 0.22 going 0.35). Run with
-// `--ignored`.
 #[test]
-#[ignore]
 fn stairs_over_the_range_of_risers_and_goings() {
     for (riser, going) in [(0.10, 0.22), (0.22, 0.35), (0.16, 0.28), (0.10, 0.35), (0.22, 0.22)] {
         let (m, t) = scanned(OfficeSpec::with_stair(riser, going), 2_000_000, 2);

@@ -13,7 +13,26 @@ pub struct Reachability;
 
 /// The position and a description of a walk's stop reason. Read through serde so that
 /// stop reasons gait adds later (a step too high) are described without a change here.
-pub fn describe_stop(stop: &gait::StopReason) -> (Option<DVec3>, String) {
+pub fn describe_stop(
+    stop: &gait::StopReason,
+    stairs: &[pointenv::Stair],
+) -> (Option<DVec3>, String) {
+    if let gait::StopReason::StepTooHigh { step, riser_m, at, limit_m } = *stop {
+        let which =
+            riser_of(stairs, at).map(|(s, k)| format!("stair {s} riser {k}: ")).unwrap_or_default();
+        return (
+            Some(at),
+            format!(
+                "the walk stopped before step {step} at ({:.2}, {:.2}, {:.2}): {which}a riser of \
+                 {:.0} mm is above the profile's {:.0} mm",
+                at.x,
+                at.y,
+                at.z,
+                riser_m.abs() * 1000.0,
+                limit_m * 1000.0
+            ),
+        );
+    }
     let value = serde_json::to_value(stop).unwrap_or_default();
     let kind = value.get("kind").and_then(|k| k.as_str()).unwrap_or("stopped").replace('_', " ");
     let position = value.get("position").and_then(|p| p.as_array()).and_then(|a| {
@@ -25,6 +44,26 @@ pub fn describe_stop(stop: &gait::StopReason) -> (Option<DVec3>, String) {
         position.map(|p| format!(" at ({:.2}, {:.2}, {:.2})", p.x, p.y, p.z)).unwrap_or_default();
     let step = step.map(|s| format!(" before step {s}")).unwrap_or_default();
     (position, format!("the walk stopped{step}{at}: {kind}"))
+}
+
+/// The stair and riser (both counted from 0) whose nosing passes nearest `at` on the plan,
+/// within 0.3 m: the walker's riser lies within a few centimetres of the model's nosing
+/// line, and 0.3 m tolerates a ragged scanned edge (where goings are shorter, the nearest
+/// nosing wins).
+fn riser_of(stairs: &[pointenv::Stair], at: DVec3) -> Option<(usize, usize)> {
+    let p = at.truncate();
+    stairs
+        .iter()
+        .flat_map(|s| {
+            s.nosings.iter().enumerate().map(move |(k, n)| {
+                let (a, b) = (n.a.truncate(), n.b.truncate());
+                let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-12)).clamp(0.0, 1.0);
+                (s.id, k, p.distance(a + (b - a) * t))
+            })
+        })
+        .filter(|&(_, _, d)| d <= 0.3)
+        .min_by(|x, y| x.2.total_cmp(&y.2))
+        .map(|(s, k, _)| (s, k))
 }
 
 impl Criterion for Reachability {
@@ -55,7 +94,7 @@ impl Criterion for Reachability {
         match ctx.walk {
             Some(walk) if !walk.reached => {
                 let (at, why) = match &walk.stop {
-                    Some(stop) => describe_stop(stop),
+                    Some(stop) => describe_stop(stop, ctx.model.stairs()),
                     None => (None, "the walk stopped short".to_string()),
                 };
                 let at = at.unwrap_or(plan.route.goal);

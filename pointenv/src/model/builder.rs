@@ -194,12 +194,16 @@ impl EnvironmentBuilder {
 
         progress("normals");
         let r = self.normal_radius;
-        let normals = normals::estimate(&q, &columns, grid.size, r, r * 4.0).normals;
+        let cos_max = self.max_slope_deg.to_radians().cos();
+        let field = normals::estimate(&q, &columns, grid.size, r, r * 4.0, cos_max);
+        let normals = field.normals;
         clock.lap(&mut stats, "normals");
 
         progress("regions");
-        let cos_max = self.max_slope_deg.to_radians().cos();
-        let candidate: Vec<bool> = normals.par_iter().map(|n| n.z >= cos_max).collect();
+        // A candidate by its normal, or by the horizontal patch around it (a sparse tread
+        // whose normal took in the dense riser).
+        let candidate: Vec<bool> =
+            normals.par_iter().zip(&field.flat).map(|(n, &f)| n.z >= cos_max || f).collect();
         let layers = Layers::build(&q, &columns, &candidate, 1.5 * grid.size);
         let gp = GrowParams {
             step_tolerance: self.step_tolerance,
@@ -376,7 +380,13 @@ impl EnvironmentBuilder {
                 .filter(|(_, g)| !g.layers.is_empty())
                 .flat_map_iter(|(id, g)| {
                     let id = id as u32;
-                    ctx.touching(g, id).into_iter().map(move |o| (id, o))
+                    // A slab's underside joins no walkable region: a stair's top tread, in
+                    // the stairwell, can be within the step tolerance of the ceiling beside
+                    // it, and would be dropped with it as a ceiling.
+                    ctx.touching(g, id)
+                        .into_iter()
+                        .filter(move |&o| ctx.walkable[id as usize] == ctx.walkable[o as usize])
+                        .map(move |o| (id, o))
                 })
                 .collect()
         } else {

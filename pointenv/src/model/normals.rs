@@ -10,23 +10,58 @@ use rayon::prelude::*;
 
 use super::voxel::{unpack_column, Columns};
 
-/// Normals and the PCA "flatness" of each point of a key-sorted cloud.
+/// Half height of the slab of the horizontal-patch test (m): half the default 3 cm step
+/// tolerance, so the slab holds one tread (or floor) and not the next, and of a riser
+/// only its top edge.
+const SLAB_HALF: f64 = 0.015;
+/// Fewest points in the slab for a patch: as for a PCA neighbourhood (`fit`), the fewest
+/// that fix a plane with some redundancy.
+const SLAB_MIN_POINTS: u32 = 5;
+/// Smallest ratio of the slab's two horizontal variances for a patch. A riser's top edge
+/// or a wall's scan line is a line (ratio near 0: only the scanner noise across it); the
+/// tread strip in front of a riser, even only two voxel rows of it, is about 0.3 (3 × 2
+/// voxels); a half disc 0.28. Not tuned: the sweep passes with it as it is.
+const SLAB_MIN_SPREAD: f64 = 0.12;
+/// Least normal `z` of a point tested for a patch, and of the slab points counted: the
+/// treads' points tilt to 0.7–0.9 (their neighbourhoods take in some riser), while riser
+/// and wall points stay near 0 (the risers of a stair with its side walls, or a room's
+/// corner, would otherwise make an L of two lines in the slab, which passes the spread
+/// test).
+const SLAB_MIN_NZ: f64 = 0.3;
+/// Farthest the point may lie from the mean height of its slab's points (m). A tread's
+/// voxel centroids lie within about 2 mm of it (3 mm range noise, averaged); a riser point
+/// a centimetre above or below a tread has the tread's points all on one side.
+const SLAB_MAX_OFFSET: f64 = 0.004;
+/// Fewest slab points whose own normal is level (within the slope limit): the patch must
+/// continue a surface that is a candidate anyway (a tread's middle, away from the risers),
+/// not be made of tilted points alone (the edge of a floor slab at a stairwell, where four
+/// tilted points at a riser's foot joined a tread and made it too deep for one).
+const SLAB_MIN_LEVEL: u32 = 2;
+
+/// Normals of each point of a key-sorted cloud, and which points lie in a horizontal
+/// patch although their normal is tilted.
 pub(crate) struct NormalField {
     pub normals: Vec<DVec3>,
+    /// The point's normal is steeper than the slope limit, but its neighbours within a
+    /// thin horizontal slab (±[`SLAB_HALF`]) spread over a patch, not a line: a sparse
+    /// tread whose neighbourhood takes in the dense riser under or over it.
+    pub flat: Vec<bool>,
 }
 
 /// Estimate normals for the key-sorted cloud `q` (voxel `size`), with neighbourhoods of
 /// `radius` metres first, doubled up to `max_radius` for sparse spots.
 /// Normals point up (`z ≥ 0`); a vertical normal's sign is made deterministic (`x ≥ 0`,
-/// then `y ≥ 0`).
+/// then `y ≥ 0`). A point whose normal has `z < cos_max` is tested for a horizontal patch
+/// in its slab (see [`NormalField::flat`]), at the same radii.
 pub(crate) fn estimate(
     q: &[DVec3],
     cols: &Columns,
     size: f64,
     radius: f64,
     max_radius: f64,
+    cos_max: f64,
 ) -> NormalField {
-    let normals = cols
+    let normals: Vec<DVec3> = cols
         .ranges
         .par_iter()
         .flat_map_iter(|&(ck, s, e)| {
@@ -54,7 +89,38 @@ pub(crate) fn estimate(
             })
         })
         .collect();
-    NormalField { normals }
+    // Second pass, over the tilted but not steep points only (few): the slab test needs
+    // the neighbours' normals.
+    let flat = cols
+        .ranges
+        .par_iter()
+        .flat_map_iter(|&(ck, s, e)| {
+            let (ix, iy) = unpack_column(ck);
+            let mut near: Vec<Neighbourhood> = Vec::new();
+            let normals = &normals;
+            (s as usize..e as usize).map(move |i| {
+                let nz = normals[i].z;
+                if nz >= cos_max || nz < SLAB_MIN_NZ {
+                    return false;
+                }
+                let mut r = radius;
+                let mut k = 0;
+                while r <= max_radius * 1.000001 {
+                    if near.len() <= k {
+                        let reach = (r / size - 0.5).ceil().max(1.0) as u64;
+                        near.push(Neighbourhood::gather(cols, ix, iy, reach));
+                    }
+                    if near[k].slab_patch(q, normals, q[i], r, SLAB_HALF, cos_max) {
+                        return true;
+                    }
+                    r *= 2.0;
+                    k += 1;
+                }
+                false
+            })
+        })
+        .collect();
+    NormalField { normals, flat }
 }
 
 /// The runs of the columns around one column, each with a cursor at the lowest point that
@@ -130,6 +196,63 @@ impl Neighbourhood {
             return None;
         }
         Some(orient(normal))
+    }
+
+    /// Whether the points within `r` of `p` horizontally and within `half` of its height
+    /// form a patch: at least [`SLAB_MIN_POINTS`], spread in two directions (the smaller
+    /// horizontal variance at least [`SLAB_MIN_SPREAD`] of the larger). Such a slab is
+    /// within `atan(2 half / r)` of horizontal by construction. Only points whose normal
+    /// has `z ≥` [`SLAB_MIN_NZ`] count (not riser or wall points). Ignores the cursors.
+    fn slab_patch(
+        &self,
+        q: &[DVec3],
+        normals: &[DVec3],
+        p: DVec3,
+        r: f64,
+        half: f64,
+        cos_max: f64,
+    ) -> bool {
+        let r2 = r * r;
+        let (mut n, mut level) = (0u32, 0u32);
+        let (mut sx, mut sy, mut sz, mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for &(lo, end) in &self.runs {
+            let run = &q[lo..end];
+            let first = lo + run.partition_point(|c| c.z < p.z - half);
+            for (c, m) in q[first..end].iter().zip(&normals[first..end]) {
+                if c.z > p.z + half {
+                    break;
+                }
+                if m.z < SLAB_MIN_NZ {
+                    continue;
+                }
+                let (dx, dy) = (c.x - p.x, c.y - p.y);
+                if dx * dx + dy * dy <= r2 {
+                    n += 1;
+                    level += u32::from(m.z >= cos_max);
+                    sx += dx;
+                    sy += dy;
+                    sz += c.z - p.z;
+                    sxx += dx * dx;
+                    sxy += dx * dy;
+                    syy += dy * dy;
+                }
+            }
+        }
+        if n < SLAB_MIN_POINTS || level < SLAB_MIN_LEVEL {
+            return false;
+        }
+        let k = f64::from(n);
+        let (mx, my) = (sx / k, sy / k);
+        // The point lies in the patch, not at its edge on a riser above or below it.
+        if (sz / k).abs() > SLAB_MAX_OFFSET {
+            return false;
+        }
+        let (a, b, c) = (sxx / k - mx * mx, sxy / k - mx * my, syy / k - my * my);
+        // Eigenvalues of [[a, b], [b, c]].
+        let mean = (a + c) / 2.0;
+        let dev = (((a - c) / 2.0).powi(2) + b * b).sqrt();
+        let (hi, lo) = (mean + dev, mean - dev);
+        hi > 0.0 && lo >= SLAB_MIN_SPREAD * hi
     }
 }
 
