@@ -690,10 +690,11 @@ impl Walker {
             options.stair_pattern == StairPattern::StepTo || dz.abs() > options.comfortable_riser_m;
         if dz.abs() > STAIR_RISE && step_to {
             // Beside the stance heel, moved back if the next riser up is nearer on this
-            // foot's line (a scanned tread's edge is ragged across the stair).
+            // foot's line (a scanned tread's edge is ragged across the stair). Only the
+            // forefoot's half is searched: behind it, going down, lies the nosing above.
             let reach_up = options.max_step_height + RISER_MIN;
-            let edge =
-                terrain::first_higher(surface, at(0.0).extend(stance_z), v, 0.0, foot, reach_up);
+            let from = at(0.0).extend(stance_z);
+            let edge = terrain::first_higher(surface, from, v, 0.5 * foot, foot, reach_up);
             let heel = toe_clear_of(0.0, (edge < foot).then_some(edge), foot);
             search.stride = (at(heel) - x_hs.truncate()).length();
             let j = self.tread_foothold(
