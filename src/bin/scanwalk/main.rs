@@ -140,23 +140,14 @@ enum Command {
         /// Points of the default synthetic office.
         #[arg(long, default_value_t = scanwalk::scenario::DEFAULT_POINTS)]
         points: usize,
-        /// Voxel size of Q (m).
-        #[arg(long, default_value_t = EnvironmentBuilder::default().voxel_size)]
-        voxel: f64,
-        /// Units of the file's coordinates: m, mm, cm, ft or us-ft.
-        #[arg(long, default_value = "m")]
-        units: Units,
-        /// The file's up axis: x, y, z, -x, -y or -z.
-        #[arg(long, default_value = "z", allow_hyphen_values = true)]
-        up: UpAxis,
+        #[command(flatten)]
+        read: ReadArgs,
     },
 }
 
-/// The point cloud and how to read it.
+/// How to read a cloud and the voxel size of its model.
 #[derive(clap::Args)]
-struct CloudArgs {
-    /// The point cloud (.ply, .pcd, .las, .laz, .e57, .xyz, .txt, .csv).
-    cloud: PathBuf,
+struct ReadArgs {
     /// Voxel size of Q (m).
     #[arg(long, default_value_t = EnvironmentBuilder::default().voxel_size)]
     voxel: f64,
@@ -166,6 +157,25 @@ struct CloudArgs {
     /// The file's up axis: x, y, z, -x, -y or -z.
     #[arg(long, default_value = "z", allow_hyphen_values = true)]
     up: UpAxis,
+}
+
+impl ReadArgs {
+    fn options(&self) -> ReadOptions {
+        ReadOptions { units: self.units, up: self.up, ..ReadOptions::default() }
+    }
+
+    fn builder(&self) -> EnvironmentBuilder {
+        EnvironmentBuilder { voxel_size: self.voxel, ..EnvironmentBuilder::default() }
+    }
+}
+
+/// The point cloud and how to read it.
+#[derive(clap::Args)]
+struct CloudArgs {
+    /// The point cloud (.ply, .pcd, .las, .laz, .e57, .xyz, .txt, .csv).
+    cloud: PathBuf,
+    #[command(flatten)]
+    read: ReadArgs,
 }
 
 /// A cloud and a start and goal on it.
@@ -218,14 +228,10 @@ fn main() -> ExitCode {
             json,
             building,
             points,
-            voxel,
-            units,
-            up,
+            read,
         } => {
-            let read = ReadOptions { units, up, ..ReadOptions::default() };
-            let builder = EnvironmentBuilder { voxel_size: voxel, ..EnvironmentBuilder::default() };
             let args = EvaluateArgs { from, to, profile, rules, report, json, building, points };
-            evaluate::run(cloud.as_deref(), &read, &builder, &args)
+            evaluate::run(cloud.as_deref(), &read.options(), &read.builder(), &args)
         }
     };
     match result {
@@ -277,7 +283,7 @@ fn progress_bar(msg: &str) -> ProgressBar {
 }
 
 fn load(input: &CloudArgs) -> Result<Loaded> {
-    let opts = ReadOptions { units: input.units, up: input.up, ..ReadOptions::default() };
+    let opts = input.read.options();
     let bar = progress_bar(&format!("reading {}", input.cloud.display()));
     let t = Instant::now();
     let read = io::read_cloud_with_progress(&input.cloud, &opts, &mut |done, total| {
@@ -288,7 +294,7 @@ fn load(input: &CloudArgs) -> Result<Loaded> {
     bar.finish_and_clear();
 
     let spinner = stage_spinner("building the model");
-    let builder = EnvironmentBuilder { voxel_size: input.voxel, ..EnvironmentBuilder::default() };
+    let builder = input.read.builder();
     let model = builder.build_with_progress(&read.cloud, &mut |stage| {
         spinner.set_message(format!("model: {stage}"))
     })?;
