@@ -226,3 +226,22 @@ fn whole_building_table() {
     eprintln!("{} evaluations a minute", t.walks_per_minute);
     assert!(serde_json::to_string(&t).is_ok());
 }
+
+/// Every walking profile finds the 0.75 m door of room_s2, whichever slant its route takes
+/// through the doorway (a child's narrow body routes off the door's centre line), within 3 cm:
+/// a slanted crossing measures the throat less exactly than a square one (1 cm, above).
+#[test]
+fn every_walking_profile_finds_the_narrow_door() {
+    let o = reference();
+    let door = o.truth.doors.iter().find(|d| d.name == "room_s2").expect("door");
+    for profile in [Profile::adult(), Profile::elderly(), Profile::child()] {
+        let name = profile.name.clone();
+        let e = run(o, profile, RuleSet::Ada2010, "room_s2", "entrance");
+        let found: Vec<_> = violations(&e, "ada2010/404.2.3 door clear width")
+            .filter(|f| near(f, door.centre, 0.5))
+            .collect();
+        assert_eq!(found.len(), 1, "{name}: {:?}", e.findings);
+        let w = found[0].measured;
+        assert!((w - door.clear_width).abs() <= 0.03, "{name}: door measured {w:.3} m");
+    }
+}

@@ -6,11 +6,20 @@ use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, Bound, Finding};
 use crate::rules::tolerance;
+use pointenv::ObstacleQuery;
 
 /// Nodes across the route within this distance (m) of a route node count for its passage.
 const CROSS_REACH_M: f64 = 1.2;
 /// Nodes within this height (m) of a route node are on its level.
 const SAME_LEVEL_M: f64 = 0.1;
+/// Lines through a point tried for its shortest chord (every 180°/8 = 22.5°).
+const CHORD_LINES: usize = 8;
+/// A traced chord ends this close to an obstacle point, in voxels of Q: obstacle points
+/// are one a voxel, so a ray passing between two of a wall's points comes within half a
+/// voxel of one.
+const HIT_VOXELS: f64 = 0.55;
+/// Most sphere-tracing steps a ray takes.
+const MAX_TRACE_STEPS: usize = 64;
 /// The throat of a narrowing: where its width is within this much (m) of its narrowest.
 const THROAT_M: f64 = 0.05;
 
@@ -29,7 +38,7 @@ pub fn passage_widths(ctx: &Context) -> Vec<(DVec3, f64)> {
     let flight_width = |region: u32| {
         ctx.model.stairs().iter().find(|s| s.treads.contains(&region)).map(|s| s.width_m)
     };
-    (0..nodes.len())
+    let at_nodes: Vec<(DVec3, f64)> = (0..nodes.len())
         .map(|i| {
             let p = nodes[i].position;
             if let Some(w) = flight_width(nodes[i].region) {
@@ -53,7 +62,58 @@ pub fn passage_widths(ctx: &Context) -> Vec<(DVec3, f64)> {
             }
             (p, (2.0 * widest).min(cap))
         })
-        .collect()
+        .collect();
+    // Between two route nodes, where either is narrow, the shortest free chord: an edge
+    // may span a doorway's wall from room to corridor at a slant, the door's own nodes
+    // then beside the route, not on it, and the cross-sections of the nodes at its ends
+    // reach into the room and the corridor.
+    let narrow = ctx.limits().clear_width.value / 2.0;
+    let mut out = Vec::with_capacity(at_nodes.len());
+    for i in 0..nodes.len() {
+        out.push(at_nodes[i]);
+        let Some(next) = nodes.get(i + 1) else { break };
+        let (a, b) = (nodes[i], *next);
+        let on_stair = flight_width(a.region).is_some() || flight_width(b.region).is_some();
+        if on_stair || a.radius_m.min(b.radius_m) >= narrow {
+            continue;
+        }
+        let steps = (a.position.distance(b.position) / (0.5 * spacing)).floor() as usize;
+        for k in 1..steps {
+            let q = a.position.lerp(b.position, k as f64 / steps as f64);
+            out.push((q, chord_width(ctx, q).min(cap)));
+        }
+    }
+    out
+}
+
+/// The shortest free chord through `q` (m): over 8 lines through it, the free length from
+/// obstacle to obstacle between foot and body height (the route graph's band).
+pub fn chord_width(ctx: &Context, q: DVec3) -> f64 {
+    let limit = 2.0 * ctx.graph.params().max_radius_m;
+    (0..CHORD_LINES)
+        .map(|k| {
+            let a = std::f64::consts::PI * k as f64 / CHORD_LINES as f64;
+            let u = DVec2::new(a.cos(), a.sin());
+            free_run(ctx, q, u, limit) + free_run(ctx, q, -u, limit)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// How far from `q` along `u` the way is free (m, at most `limit`): sphere tracing on the
+/// obstacles' clearance field, each step as long as the distance to the nearest obstacle.
+fn free_run(ctx: &Context, q: DVec3, u: DVec2, limit: f64) -> f64 {
+    let params = ctx.graph.params();
+    let (foot, head) = (params.foot_height_m, params.body_height_m);
+    let hit = HIT_VOXELS * ctx.model.voxel_size();
+    let mut t = 0.0;
+    for _ in 0..MAX_TRACE_STEPS {
+        let c = ctx.model.clearance(q + u.extend(0.0) * t, foot, head, limit);
+        if c < hit || t + c >= limit {
+            return (t + c).min(limit);
+        }
+        t += c;
+    }
+    t.min(limit)
 }
 
 /// A narrow place on the route: a stretch narrower than the rule set's clear width.
