@@ -9,12 +9,11 @@
 
 use std::path::Path;
 
-use glam::DVec3;
 use scanwalk::accessibility::{Profile, RuleSet};
 use scanwalk::evaluation_report::{write_report, Traced};
 use scanwalk::pointenv::io::ReadOptions;
 use scanwalk::pointenv::EnvironmentBuilder;
-use scanwalk::scenario::Building;
+use scanwalk::scenario::{far_apart_roomy_places, Building};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let scan = concat!(env!("CARGO_MANIFEST_DIR"), "/data/scans/indoor_room_lidar.pcd");
@@ -24,20 +23,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &EnvironmentBuilder::default(),
         &mut |_| {},
     )?;
-    // Two far-apart places where a walker fits: the extremes of x + y on the largest
-    // connected part of the route graph.
-    let roomy: Vec<DVec3> = building
-        .graph
-        .nodes()
-        .iter()
-        .filter(|n| n.component == 0 && n.radius_m > 0.4)
-        .map(|n| n.position)
-        .collect();
-    let key = |p: &DVec3| p.x + p.y;
-    let (Some(&from), Some(&to)) = (
-        roomy.iter().min_by(|p, q| key(p).total_cmp(&key(q))),
-        roomy.iter().max_by(|p, q| key(p).total_cmp(&key(q))),
-    ) else {
+    // Two far-apart places where a walker fits: the extremes of x + y on the largest part.
+    let Some((from, to)) = far_apart_roomy_places(&building.graph, 0.4) else {
         return Err("no room to walk in the scan".into());
     };
     let profiles = [Profile::adult(), Profile::elderly(), Profile::child(), Profile::wheelchair()];

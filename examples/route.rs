@@ -18,6 +18,7 @@ use scanwalk::pointenv::{synth, EnvironmentBuilder};
 use scanwalk::routegraph::{
     self, plan_route, GraphParams, Plan, PlanOptions, Profile, RouteGraph, RouteSummary,
 };
+use scanwalk::scenario::far_apart_roomy_places;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all("out")?;
@@ -32,17 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     })?;
     describe(&graph);
     // Two far-apart places where a walker fits: the extremes of x + y on the largest part.
-    let roomy: Vec<DVec3> = graph
-        .nodes()
-        .iter()
-        .filter(|n| n.component == 0 && n.radius_m > 0.4)
-        .map(|n| n.position)
-        .collect();
-    let key = |p: &DVec3| p.x + p.y;
-    let (Some(&a), Some(&b)) = (
-        roomy.iter().min_by(|p, q| key(p).total_cmp(&key(q))),
-        roomy.iter().max_by(|p, q| key(p).total_cmp(&key(q))),
-    ) else {
+    let Some((a, b)) = far_apart_roomy_places(&graph, 0.4) else {
         return Err("no room to walk in the scan".into());
     };
     let walker = Profile::adult();

@@ -120,14 +120,14 @@ pub fn write_report(
     written.push(path);
 
     let storeys = storeys(model);
+    let mut backgrounds = Backgrounds::new(model, &storeys);
     for t in evaluations {
         let name = file_stem(&t.evaluation.profile);
         for (k, &(lo, hi)) in storeys.iter().enumerate() {
             if !touches(t, lo, hi) {
                 continue;
             }
-            let mut plan = Plan::of_level(model, PLAN_PIXEL_M, lo, hi)?;
-            plan.fade(FADE);
+            let mut plan = backgrounds.of(k)?;
             draw_evaluation(&mut plan, t, lo, hi);
             let path = dir.join(format!("plan_{name}_storey{k}.png"));
             plan.write_png(&path)?;
@@ -175,6 +175,31 @@ pub fn storeys(model: &EnvironmentModel) -> Vec<(f64, f64)> {
         bands.push((lo, hi));
     }
     bands
+}
+
+/// The faded plan of each storey, drawn on first use and copied under each picture's
+/// marks.
+struct Backgrounds<'a> {
+    model: &'a EnvironmentModel,
+    storeys: &'a [(f64, f64)],
+    drawn: Vec<Option<Plan>>,
+}
+
+impl<'a> Backgrounds<'a> {
+    fn new(model: &'a EnvironmentModel, storeys: &'a [(f64, f64)]) -> Self {
+        Backgrounds { model, storeys, drawn: vec![None; storeys.len()] }
+    }
+
+    fn of(&mut self, k: usize) -> Result<Plan, ReportError> {
+        if let Some(plan) = &self.drawn[k] {
+            return Ok(plan.clone());
+        }
+        let (lo, hi) = self.storeys[k];
+        let mut plan = Plan::of_level(self.model, PLAN_PIXEL_M, lo, hi)?;
+        plan.fade(FADE);
+        self.drawn[k] = Some(plan.clone());
+        Ok(plan)
+    }
 }
 
 fn touches(t: &Traced, lo: f64, hi: f64) -> bool {
@@ -332,13 +357,13 @@ pub fn write_building_report(
     written.push(path);
 
     let storeys = storeys(model);
+    let mut backgrounds = Backgrounds::new(model, &storeys);
     for profile in &table.profiles {
         let rows: Vec<(&Pair, &Row)> =
             pairs.iter().filter_map(|p| table.row(&p.name, profile).map(|r| (p, r))).collect();
         for (k, &(lo, hi)) in storeys.iter().enumerate() {
             let inside = |z: f64| z >= lo && z < hi;
-            let mut plan = Plan::of_level(model, PLAN_PIXEL_M, lo, hi)?;
-            plan.fade(FADE);
+            let mut plan = backgrounds.of(k)?;
             for (pair, row) in &rows {
                 if inside(pair.from.z) {
                     let colour = if row.reachable { LEFT_FOOT } else { VIOLATION };

@@ -49,7 +49,8 @@ pub struct Building {
     pub seconds: Vec<(String, f64)>,
     /// Records read from the file (points generated for a synthetic building).
     pub points_read: u64,
-    /// Records dropped (non-finite coordinates).
+    /// Records the reader dropped (non-finite coordinates); 0 for a cloud in memory, whose
+    /// non-finite points the model drops and counts in its own stats.
     pub points_dropped: u64,
 }
 
@@ -79,7 +80,7 @@ impl Building {
         let places = places_beside(path);
         let mut b = Self::from_cloud(&read.cloud, builder, places, seconds, progress)?;
         b.points_read = read.points_read;
-        b.points_dropped += read.points_dropped;
+        b.points_dropped = read.points_dropped;
         Ok(b)
     }
 
@@ -99,7 +100,7 @@ impl Building {
         let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs())?;
         seconds.push(("graph".to_string(), t.elapsed().as_secs_f64()));
         Ok(Building {
-            points_dropped: model.stats().dropped_points as u64,
+            points_dropped: 0,
             points_read: cloud.len() as u64,
             model,
             graph,
@@ -146,6 +147,22 @@ pub enum Progress {
     },
     /// A stage of the model or graph build starts.
     Stage(&'static str),
+}
+
+/// Two far-apart places where a body of half-width `min_radius` fits, for a cloud without
+/// named places: the route graph nodes of the first connected part (component 0) with the
+/// least and the greatest x + y. `None` when no node has that much room.
+pub fn far_apart_roomy_places(graph: &RouteGraph, min_radius: f64) -> Option<(DVec3, DVec3)> {
+    let roomy: Vec<DVec3> = graph
+        .nodes()
+        .iter()
+        .filter(|n| n.component == 0 && n.radius_m > min_radius)
+        .map(|n| n.position)
+        .collect();
+    let key = |p: &&DVec3| p.x + p.y;
+    let lo = roomy.iter().min_by(|p, q| key(p).total_cmp(&key(q)))?;
+    let hi = roomy.iter().max_by(|p, q| key(p).total_cmp(&key(q)))?;
+    Some((*lo, *hi))
 }
 
 /// `X,Y,Z` in metres, or one of `places` by name.

@@ -1,6 +1,6 @@
 //! `scanwalk evaluate` and `scanwalk model --json` end to end, through the built binary.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use serde_json::Value;
@@ -20,22 +20,22 @@ fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// `scanwalk evaluate` of a small synthetic office for the wheelchair profile with `extra`
+/// arguments, its report into `report`: the JSON printed, parsed and as text.
+fn wheelchair_json(extra: &[&str], report: &Path) -> (Value, String) {
+    let mut args = vec!["evaluate", "--points", "600000", "--profile", "wheelchair", "--json"];
+    args.extend_from_slice(extra);
+    args.extend(["--report", report.to_str().expect("path")]);
+    let (code, out, err) = scanwalk(&args);
+    assert_eq!(code, 0, "{err}");
+    (serde_json::from_str(&out).expect("JSON"), out)
+}
+
 #[test]
 fn evaluate_json_has_the_documented_keys_and_writes_its_report() {
     let dir = temp_dir("evaluate");
     let report = dir.join("report");
-    let (code, out, err) = scanwalk(&[
-        "evaluate",
-        "--points",
-        "600000",
-        "--profile",
-        "wheelchair",
-        "--json",
-        "--report",
-        report.to_str().expect("path"),
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).expect("JSON");
+    let (v, out) = wheelchair_json(&[], &report);
     for key in
         ["reachable", "steps", "path_length_m", "walk_time_s", "min_clear_width_m", "findings"]
     {
@@ -106,19 +106,7 @@ fn bad_evaluate_input_is_one_line_and_exit_code_2() {
 fn whole_building_mode_gives_a_row_per_place_and_profile() {
     let dir = temp_dir("building");
     let report = dir.join("report");
-    let (code, out, err) = scanwalk(&[
-        "evaluate",
-        "--building",
-        "--points",
-        "600000",
-        "--profile",
-        "wheelchair",
-        "--json",
-        "--report",
-        report.to_str().expect("path"),
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).expect("JSON");
+    let (v, _) = wheelchair_json(&["--building"], &report);
     let rows = v["rows"].as_array().expect("rows");
     assert!(rows.len() > 10, "{} rows", rows.len());
     assert!(rows.iter().all(|r| r["profile"] == "wheelchair"));

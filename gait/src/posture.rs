@@ -99,6 +99,28 @@ pub struct TargetPosture {
     pub iterations: u32,
 }
 
+/// The starting posture of B3: keyframe `key` turned to `heading`, the stance hip rotated
+/// by this step's share of `turn`, within the joint limits, the stance foot at its planted
+/// `stance_yaw` and placed on its `contact` at φ = 1.
+pub(crate) fn keyframe_on_stance(
+    skeleton: &Skeleton,
+    key: &Keyframe,
+    heading: f64,
+    turn: f64,
+    stance: Side,
+    contact: &StanceContact,
+    stance_yaw: f64,
+) -> Pose {
+    let mut pose = Pose::default();
+    key.apply_to(&mut pose, heading);
+    let rot = LegDofs::of(stance).hip_rotation;
+    pose.set_angle(rot, pose.angle(rot) + stance_turn_rotation(stance, turn));
+    skeleton.clamp_to_limits(&mut pose);
+    pin_foot_yaw(skeleton, &mut pose, stance, stance_yaw);
+    place_stance(skeleton, &mut pose, stance, 1.0, contact);
+    pose
+}
+
 /// Computes F_t (see the module docs). `key` is F_swing(1), `heading` the new walking
 /// direction (radians), `turn` this step's θ_turn, `contact` the stance foot's contacts,
 /// `stance_yaw` the planted stance foot's yaw.
@@ -116,13 +138,7 @@ pub(crate) fn target_posture(
     hints: &PostureHints,
 ) -> Result<TargetPosture> {
     let stance = swing.opposite();
-    let mut pose = Pose::default();
-    key.apply_to(&mut pose, heading);
-    let rot = LegDofs::of(stance).hip_rotation;
-    pose.set_angle(rot, pose.angle(rot) + stance_turn_rotation(stance, turn));
-    skeleton.clamp_to_limits(&mut pose);
-    pin_foot_yaw(skeleton, &mut pose, stance, stance_yaw);
-    place_stance(skeleton, &mut pose, stance, 1.0, contact);
+    let pose = keyframe_on_stance(skeleton, key, heading, turn, stance, contact, stance_yaw);
     // CCD moves one DOF at a time to its best angle; left free, the hip rotations (about the
     // thighs' long axes) take up small corrections with large, unnatural twists, and the knee
     // folds. Keep them, and the abductions, near the keyframe's (turned) values for this

@@ -26,10 +26,8 @@
 use dhm::{FootPoint, Joint, LegDofs, Pose, Side, Skeleton, TwoLinkLegIk};
 use glam::{DVec2, DVec3};
 
-use crate::kinematics::{
-    leg_points_of, pin_foot_yaw, place_stance, stance_turn_rotation, StanceContact,
-};
-use crate::posture::TargetPosture;
+use crate::kinematics::{leg_points_of, place_stance, StanceContact};
+use crate::posture::{keyframe_on_stance, TargetPosture};
 use crate::source::Keyframe;
 
 /// The landing foot's pitch on a tread, radians: level.
@@ -66,13 +64,7 @@ pub(crate) fn stair_posture(
     tolerance: f64,
 ) -> Option<TargetPosture> {
     let stance = swing.opposite();
-    let mut pose = Pose::default();
-    key.apply_to(&mut pose, heading);
-    let rot = LegDofs::of(stance).hip_rotation;
-    pose.set_angle(rot, pose.angle(rot) + stance_turn_rotation(stance, turn));
-    skeleton.clamp_to_limits(&mut pose);
-    pin_foot_yaw(skeleton, &mut pose, stance, stance_yaw);
-    place_stance(skeleton, &mut pose, stance, 1.0, contact);
+    let mut pose = keyframe_on_stance(skeleton, key, heading, turn, stance, contact, stance_yaw);
     level_foot(skeleton, &mut pose, swing, LANDING_PITCH);
     // 2a. the pelvis forward of the stance heel by the keyframe's share of the step: stair
     // steps are shorter than level ones (one going), and a pelvis left where the level step

@@ -10,11 +10,9 @@ use scanwalk::accessibility::{evaluate_many, text_summary, Pair, Profile, RuleSe
 use scanwalk::evaluation_report::{
     building_table_text, write_building_report, write_report, Traced,
 };
-use scanwalk::pointenv::io::ReadOptions;
-use scanwalk::pointenv::EnvironmentBuilder;
-use scanwalk::scenario::{Building, Progress, DEFAULT_SEED};
+use scanwalk::scenario::{Building, DEFAULT_SEED};
 
-use crate::{progress_bar, seconds_json, Result};
+use crate::{seconds_json, ReadArgs, Result};
 
 /// Where the report goes when no CLOUD and no `--report` are given.
 const DEFAULT_REPORT: &str = "out/report";
@@ -34,15 +32,10 @@ pub(crate) struct EvaluateArgs {
     pub(crate) points: usize,
 }
 
-pub(crate) fn run(
-    cloud: Option<&Path>,
-    read: &ReadOptions,
-    builder: &EnvironmentBuilder,
-    args: &EvaluateArgs,
-) -> Result<()> {
+pub(crate) fn run(cloud: Option<&Path>, read: &ReadArgs, args: &EvaluateArgs) -> Result<()> {
     let rules = RuleSet::from_name(&args.rules)?;
     let profiles = profiles(args.profile.as_deref(), cloud.is_none())?;
-    let building = load(cloud, read, builder, args.points)?;
+    let building = load(cloud, read, args.points)?;
     let report = args.report.clone().or_else(|| cloud.is_none().then(|| DEFAULT_REPORT.into()));
     if args.building {
         return whole_building(&building, &profiles, rules, args, report.as_deref());
@@ -90,28 +83,14 @@ fn all_profiles() -> Vec<Profile> {
     vec![Profile::adult(), Profile::elderly(), Profile::child(), Profile::wheelchair()]
 }
 
-fn load(
-    cloud: Option<&Path>,
-    read: &ReadOptions,
-    builder: &EnvironmentBuilder,
-    points: usize,
-) -> Result<Building> {
+fn load(cloud: Option<&Path>, read: &ReadArgs, points: usize) -> Result<Building> {
     let Some(path) = cloud else {
         let spinner = crate::stage_spinner("scanning and modelling the synthetic office");
         let b = Building::synthetic(points, DEFAULT_SEED)?;
         spinner.finish_and_clear();
         return Ok(b);
     };
-    let bar = progress_bar(&format!("reading {}", path.display()));
-    let b = Building::read(path, read, builder, &mut |p| match p {
-        Progress::Reading { done, total } => {
-            bar.set_length(total);
-            bar.set_position(done);
-        }
-        Progress::Stage(stage) => bar.set_message(format!("model: {stage}")),
-    })?;
-    bar.finish_and_clear();
-    Ok(b)
+    crate::load(path, read)
 }
 
 fn whole_building(

@@ -22,10 +22,8 @@ use scanwalk::pointenv::io::{
 };
 use scanwalk::pointenv::{synth, EnvironmentBuilder, EnvironmentModel, PointClass, PointCloud};
 use scanwalk::report::ModelSummary;
-use scanwalk::routegraph::{
-    self, plan_route, GraphParams, PlanOptions, Profile, RouteGraph, RouteSummary,
-};
-use scanwalk::scenario::{places_beside, resolve_place, truth_path};
+use scanwalk::routegraph::{self, plan_route, PlanOptions, Profile, RouteSummary};
+use scanwalk::scenario::{places_beside, resolve_place, truth_path, Building, Progress};
 
 #[derive(Parser)]
 #[command(
@@ -231,7 +229,7 @@ fn main() -> ExitCode {
             read,
         } => {
             let args = EvaluateArgs { from, to, profile, rules, report, json, building, points };
-            evaluate::run(cloud.as_deref(), &read.options(), &read.builder(), &args)
+            evaluate::run(cloud.as_deref(), &read, &args)
         }
     };
     match result {
@@ -264,14 +262,6 @@ fn synth_office(points: usize, seed: u64, out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// A model read and built, with the seconds of each stage (`read` first).
-struct Loaded {
-    model: EnvironmentModel,
-    points_read: u64,
-    points_dropped: u64,
-    seconds: Vec<(String, f64)>,
-}
-
 /// A progress bar of bytes with `msg` before it.
 fn progress_bar(msg: &str) -> ProgressBar {
     let bar = ProgressBar::new(0).with_style(
@@ -282,52 +272,29 @@ fn progress_bar(msg: &str) -> ProgressBar {
     bar
 }
 
-fn load(input: &CloudArgs) -> Result<Loaded> {
-    let opts = input.read.options();
-    let bar = progress_bar(&format!("reading {}", input.cloud.display()));
-    let t = Instant::now();
-    let read = io::read_cloud_with_progress(&input.cloud, &opts, &mut |done, total| {
-        bar.set_length(total);
-        bar.set_position(done);
+/// Read `path` and build its model and route graph, with a progress bar; the stages'
+/// seconds start with `read` and end with `graph`.
+fn load(path: &Path, read: &ReadArgs) -> Result<Building> {
+    let bar = progress_bar(&format!("reading {}", path.display()));
+    let building = Building::read(path, &read.options(), &read.builder(), &mut |p| match p {
+        Progress::Reading { done, total } => {
+            bar.set_length(total);
+            bar.set_position(done);
+        }
+        Progress::Stage(stage) => bar.set_message(format!("model: {stage}")),
     })?;
-    let read_seconds = t.elapsed().as_secs_f64();
     bar.finish_and_clear();
-
-    let spinner = stage_spinner("building the model");
-    let builder = input.read.builder();
-    let model = builder.build_with_progress(&read.cloud, &mut |stage| {
-        spinner.set_message(format!("model: {stage}"))
-    })?;
-    spinner.finish_and_clear();
-    let mut seconds = vec![("read".to_string(), read_seconds)];
-    seconds.extend(model.stats().seconds.iter().cloned());
-    Ok(Loaded {
-        model,
-        points_read: read.points_read,
-        points_dropped: read.points_dropped,
-        seconds,
-    })
-}
-
-/// G_N over the model, timed into `seconds` as `graph`.
-fn graph_of(loaded: &Loaded, seconds: &mut Vec<(String, f64)>) -> Result<RouteGraph> {
-    let t = Instant::now();
-    let params = GraphParams::for_environment(loaded.model.params());
-    let graph = RouteGraph::build_with_stairs(&loaded.model, &params, loaded.model.stairs())?;
-    seconds.push(("graph".to_string(), t.elapsed().as_secs_f64()));
-    Ok(graph)
+    Ok(building)
 }
 
 fn model(input: &CloudArgs, ply: Option<&Path>, json: bool) -> Result<()> {
-    let loaded = load(input)?;
-    let mut seconds = loaded.seconds.clone();
-    let graph = graph_of(&loaded, &mut seconds)?;
+    let b = load(&input.cloud, &input.read)?;
     if let Some(path) = ply {
         ensure_parent(path)?;
-        write_q(&loaded.model, path)?;
+        write_q(&b.model, path)?;
     }
-    let mut summary =
-        ModelSummary::new(&loaded.model, loaded.points_read, loaded.points_dropped, &seconds);
+    let mut summary = ModelSummary::new(&b.model, b.points_read, b.points_dropped, &b.seconds);
+    let graph = &b.graph;
     summary.graph_nodes = Some(graph.nodes().len());
     summary.graph_edges = Some(graph.edges().len());
     if json {
@@ -342,21 +309,13 @@ fn route(trip: &TripArgs, profile: &str, json: bool, svg: Option<&Path>) -> Resu
     let cost = Profile::preset(profile)
         .ok_or_else(|| format!("unknown profile `{profile}` (use adult or wheelchair)"))?;
     let (start, goal) = trip.endpoints()?;
-    let loaded = load(&trip.input)?;
-    let mut seconds = loaded.seconds.clone();
-    let graph = graph_of(&loaded, &mut seconds)?;
+    let Building { model, graph, mut seconds, .. } = load(&trip.input.cloud, &trip.input.read)?;
     let t = Instant::now();
-    let plan = plan_route(&loaded.model, &graph, start, goal, &cost, &PlanOptions::default());
+    let plan = plan_route(&model, &graph, start, goal, &cost, &PlanOptions::default());
     seconds.push(("route".to_string(), t.elapsed().as_secs_f64()));
     if let (Some(path), Ok(p)) = (svg, &plan) {
         ensure_parent(path)?;
-        routegraph::svg::write_plan(
-            path,
-            &loaded.model,
-            &graph,
-            Some(&p.route),
-            Some(&p.trajectory),
-        )?;
+        routegraph::svg::write_plan(path, &model, &graph, Some(&p.route), Some(&p.trajectory))?;
     }
     // Endpoints off every walk surface are bad input; an unreachable goal is an answer.
     if let Err(e @ routegraph::Error::OffSurface { .. }) = &plan {
@@ -415,22 +374,19 @@ fn walk(
     }
     let body = Body::new(who.stature, sex, None)?;
     let (start, goal) = trip.endpoints()?;
-    let loaded = load(&trip.input)?;
-    let mut seconds = loaded.seconds.clone();
-    let graph = graph_of(&loaded, &mut seconds)?;
+    let Building { model, graph, mut seconds, .. } = load(&trip.input.cloud, &trip.input.read)?;
     let t = Instant::now();
-    let plan =
-        plan_route(&loaded.model, &graph, start, goal, &Profile::adult(), &PlanOptions::default())?;
+    let plan = plan_route(&model, &graph, start, goal, &Profile::adult(), &PlanOptions::default())?;
     seconds.push(("route".to_string(), t.elapsed().as_secs_f64()));
     if let Some(path) = svg {
         ensure_parent(path)?;
         let (route, s0) = (Some(&plan.route), Some(&plan.trajectory));
-        routegraph::svg::write_plan(path, &loaded.model, &graph, route, s0)?;
+        routegraph::svg::write_plan(path, &model, &graph, route, s0)?;
     }
     let walker = Walker::with_bundled(body, speed)?;
     let options = WalkOptions { max_turn: who.max_turn_deg.to_radians(), ..WalkOptions::default() };
     let spinner = stage_spinner("walking");
-    let walked = walker.walk(&loaded.model, &plan.trajectory.points, &options)?;
+    let walked = walker.walk(&model, &plan.trajectory.points, &options)?;
     spinner.finish_and_clear();
     if let Some(path) = bvh {
         ensure_parent(path)?;
