@@ -12,7 +12,7 @@ use std::collections::VecDeque;
 use glam::DVec3;
 
 use super::layers::Layers;
-use super::plane::PlaneFit;
+use super::plane::{HeightPlane, PlaneFit};
 use super::voxel::{Columns, VoxelGrid};
 
 /// Marks a layer or point that belongs to no region.
@@ -354,6 +354,23 @@ pub(crate) fn is_ceiling(
     below >= 8 && below > 2 * above
 }
 
+/// A region whose plane is fitted to at least this many points has a plane worth judging
+/// its layers by (fewer: a small patch whose plane follows its own noise).
+const WELL_FITTED: f64 = 50.0;
+
+/// Height of layer `l` off `plane` at its column's centre (m).
+fn layer_residual(
+    cols: &Columns,
+    grid: &VoxelGrid,
+    layers: &Layers,
+    l: usize,
+    plane: &HeightPlane,
+) -> f64 {
+    let (ix, iy) = layers.column_xy(cols, l);
+    let c = grid.column_centre(ix, iy);
+    (layers.layers[l].z - plane.z_at(c.x, c.y)).abs()
+}
+
 /// Hand the edge layers that a region took from a neighbouring surface back to it.
 ///
 /// Growing from a floor takes the foot of a ramp until the ramp leaves the floor's plane
@@ -370,15 +387,10 @@ pub(crate) fn refine(
     p: &GrowParams,
     q: &[DVec3],
 ) {
-    const WELL_FITTED: f64 = 50.0;
     const PASSES: usize = 24;
     let tolerance = p.plane_tolerance / 2.0;
     let planes: Vec<_> = regions.iter().map(|g| g.fit.plane()).collect();
-    let residual = |l: usize, r: u32| {
-        let (ix, iy) = layers.column_xy(cols, l);
-        let c = grid.column_centre(ix, iy);
-        (layers.layers[l].z - planes[r as usize].z_at(c.x, c.y)).abs()
-    };
+    let residual = |l: usize, r: u32| layer_residual(cols, grid, layers, l, &planes[r as usize]);
     let mut loose: Vec<usize> = Vec::new();
     for (l, o) in owner.iter_mut().enumerate() {
         if *o != NONE
@@ -459,17 +471,12 @@ pub(crate) fn settle_seams(
     q: &[DVec3],
 ) {
     use rayon::prelude::*;
-    const WELL_FITTED: f64 = 50.0;
     /// Planes whose gradients differ by less (about 1.1°) are one tilt.
     const SAME_TILT: f64 = 0.02;
     let tolerance = p.plane_tolerance / 2.0;
     let planes: Vec<_> = regions.iter().map(|g| g.fit.plane()).collect();
     let well: Vec<bool> = regions.iter().map(|g| g.fit.count() >= WELL_FITTED).collect();
-    let residual = |l: usize, r: u32| {
-        let (ix, iy) = layers.column_xy(cols, l);
-        let c = grid.column_centre(ix, iy);
-        (layers.layers[l].z - planes[r as usize].z_at(c.x, c.y)).abs()
-    };
+    let residual = |l: usize, r: u32| layer_residual(cols, grid, layers, l, &planes[r as usize]);
     // The region among `l`'s neighbours that fits it better than its own, if any.
     let better = |l: usize, owner: &[u32]| -> Option<u32> {
         let a = owner[l];
