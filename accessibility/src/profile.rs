@@ -1,6 +1,6 @@
 //! Who walks (or rolls): the evaluation profiles.
 
-use dhm::{Body, Sex};
+use dhm::{AgeGroup, Body, BodyDimensions, Sex, StepCapacity};
 pub use gait::StairPattern;
 use gait::{Speed, WalkOptions, Walker};
 use serde::{Deserialize, Serialize};
@@ -65,6 +65,8 @@ pub struct Profile {
     pub stature_m: f64,
     /// Sex, for the body's segment proportions.
     pub sex: Sex,
+    /// Age group: with the body, it sets the largest riser walked ([`StepCapacity`]).
+    pub age: AgeGroup,
     /// Body mass (kg); `None`: from the body mass index default.
     pub mass_kg: Option<f64>,
     /// Gait speed class of the keyframe database.
@@ -77,7 +79,9 @@ pub struct Profile {
     pub walks: bool,
     /// Footprint width × length (m) for a wheeled profile, used for widths and turning.
     pub footprint_m: Option<[f64; 2]>,
-    /// The route graph profile it routes with.
+    /// The route graph profile it routes with. For a walking profile its `max_step_m` is
+    /// the body's step capacity ([`max_step_m`](Self::max_step_m)), never a rule set's
+    /// limit: rules decide findings, not whether a route exists.
     pub route: routegraph::Profile,
 }
 
@@ -89,6 +93,7 @@ impl Profile {
             kind: ProfileKind::Adult,
             stature_m: ADULT_STATURE_M,
             sex: Sex::Male,
+            age: AgeGroup::Adult,
             mass_kg: None,
             speed: Speed::Free,
             max_turn_deg: ADULT_MAX_TURN_DEG,
@@ -97,6 +102,7 @@ impl Profile {
             footprint_m: None,
             route: routegraph::Profile::adult(),
         }
+        .with_body_step()
     }
 
     /// An older person: 1.58 m woman, the database's slow speed (Schwartz et al. 2008's
@@ -107,12 +113,14 @@ impl Profile {
             kind: ProfileKind::Elderly,
             stature_m: ELDERLY_STATURE_M,
             sex: Sex::Female,
+            age: AgeGroup::Older,
             speed: Speed::Slow,
             max_turn_deg: ELDERLY_MAX_TURN_DEG,
             stair_pattern: StairPattern::StepTo,
             route: routegraph::Profile { name: "elderly".into(), ..routegraph::Profile::adult() },
             ..Profile::adult()
         }
+        .with_body_step()
     }
 
     /// A child of about 7: 1.22 m, free speed.
@@ -121,6 +129,7 @@ impl Profile {
             name: "child".into(),
             kind: ProfileKind::Child,
             stature_m: CHILD_STATURE_M,
+            age: AgeGroup::Child,
             route: routegraph::Profile {
                 name: "child".into(),
                 half_width_m: CHILD_HALF_WIDTH_M,
@@ -128,6 +137,7 @@ impl Profile {
             },
             ..Profile::adult()
         }
+        .with_body_step()
     }
 
     /// A wheelchair user: 800 × 1300 mm, no steps, slopes up to 1:10 (the route graph's
@@ -202,9 +212,29 @@ impl Profile {
         Ok(())
     }
 
-    /// The route graph profile to route with.
+    /// The largest riser this profile walks (m), up and down: from its body and age group
+    /// ([`dhm::capacity`]) for a walking profile; the route profile's `max_step_m` for one
+    /// that does not walk (0 for a wheelchair).
+    pub fn max_step_m(&self) -> f64 {
+        if !self.walks {
+            return self.route.max_step_m;
+        }
+        // `validate` rejects the statures the body cannot be built from.
+        BodyDimensions::from_stature(self.stature_m, self.sex)
+            .map_or(self.route.max_step_m, |d| StepCapacity::of(&d, self.age).max_riser_m)
+    }
+
+    /// This profile with its route profile's `max_step_m` set from the body, so that the
+    /// field shows the figure the route uses.
+    fn with_body_step(mut self) -> Profile {
+        self.route.max_step_m = self.max_step_m();
+        self
+    }
+
+    /// The route graph profile to route with: [`route`](Self::route) with the body's
+    /// largest step ([`max_step_m`](Self::max_step_m)).
     pub fn route_profile(&self) -> routegraph::Profile {
-        self.route.clone()
+        routegraph::Profile { max_step_m: self.max_step_m(), ..self.route.clone() }
     }
 
     /// The width the profile needs (m): the footprint's width, or twice the route
@@ -222,13 +252,18 @@ impl Profile {
         Ok(Body::new(self.stature_m, self.sex, self.mass_kg)?)
     }
 
-    /// The walk options: θ_turn^max from the profile, the largest step from its route
-    /// profile, the rest gait's defaults.
+    /// The walk options: θ_turn^max from the profile; the largest step the route graph's
+    /// own test allows (the body's [`max_step_m`](Self::max_step_m) plus the route
+    /// profile's height tolerance for scan noise), so that the walker stops exactly where
+    /// the route would have refused; every riser it can walk walked in the profile's stair
+    /// pattern; the rest gait's defaults.
     pub fn walk_options(&self) -> WalkOptions {
+        let max_step = self.max_step_m() + self.route.height_tolerance_m;
         WalkOptions {
             max_turn: self.max_turn_deg.to_radians(),
             stair_pattern: self.stair_pattern,
-            max_step_height: self.route.max_step_m.max(0.2),
+            max_step_height: max_step,
+            comfortable_riser_m: max_step,
             ..WalkOptions::default()
         }
     }

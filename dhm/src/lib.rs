@@ -4,6 +4,7 @@
 pub mod anthropometry;
 pub mod body;
 pub mod bvh;
+pub mod capacity;
 pub mod error;
 pub mod fk;
 pub mod ik;
@@ -14,6 +15,7 @@ pub mod skeleton;
 pub use anthropometry::{DumasTable, Gyration, Segment, SegmentRow, Sex};
 pub use body::{Body, BodyDimensions, BodySegment};
 pub use bvh::{BvhOptions, BvhUnits, Motion};
+pub use capacity::{AgeGroup, StepCapacity};
 pub use error::{Error, Result};
 pub use fk::WorldTransforms;
 pub use ik::{

@@ -6,6 +6,7 @@ pub mod curves;
 pub mod database;
 pub mod error;
 pub mod foothold;
+pub mod footing;
 pub mod keyframes;
 mod kinematics;
 pub mod motion;

@@ -132,3 +132,71 @@ pub(crate) fn clearance(
 
 /// A height change larger than this between stance and landing makes a stair step, m.
 pub const STAIR_RISE: f64 = RISER_MIN;
+
+/// Lateral offsets of the lines along which [`flight_turn`] finds a riser's bearing, m:
+/// ±12 cm about the foot's line, inside the narrowest stair (0.6 m) with its feet; five
+/// lines, so that a scanned nosing's ragged 2 cm columns average out.
+const BEARING_LINES: [f64; 5] = [-0.12, -0.06, 0.0, 0.06, 0.12];
+/// Bearings below this (radians, 6°) are a square riser seen through scan noise (a 2 cm
+/// column over the 0.24 m base is 5°): the feet stay as they are.
+const BEARING_MIN: f64 = 0.105;
+/// Largest residual of the riser's line fit (m): a riser that is no straight line across
+/// the lines (a corner, a post) gives no bearing.
+const BEARING_FIT_M: f64 = 0.02;
+/// A tread deeper than this (m) is a landing (or a floor): the walker turns there freely.
+/// 0.6 m: deeper than any code's going (the office's largest is 0.5 m) and shorter than any
+/// landing (ADA 504.6 and the codes ask a landing as deep as the stair is wide).
+pub const LANDING_MIN_DEPTH: f64 = 0.6;
+
+/// On a flight: the turn (radians, left positive) that squares the walking direction
+/// `dir` to the next riser ahead of `origin` (within `reach` m), when that riser leads onto
+/// a tread rather than a landing: 0 for a riser already square (within [`BEARING_MIN`]);
+/// `None` on the level, before a landing or where the riser is not one straight edge across
+/// the foot's way. People keep their feet square to the treads of a flight and turn on
+/// landings; on winders the risers' bearing turns the walker with the stair.
+pub fn flight_turn(
+    surface: &dyn WalkSurface,
+    origin: DVec3,
+    dir: DVec2,
+    reach: f64,
+    max_step: f64,
+) -> Option<f64> {
+    let first = |lateral: f64| {
+        let o = (origin.truncate() + lateral * dir.perp()).extend(origin.z);
+        let mut p = crate::terrain::scan(surface, o, dir, reach, max_step);
+        p.drop_notches(0.12);
+        p.risers.first().copied()
+    };
+    let mid = first(0.0)?;
+    let tread = crate::terrain::scan(
+        surface,
+        (origin.truncate() + (mid.distance + 0.02) * dir).extend(mid.to),
+        dir,
+        LANDING_MIN_DEPTH,
+        max_step,
+    );
+    // a landing beyond: free turns (no riser within a landing's depth)
+    let next = tread.risers.iter().find(|r| r.distance > 0.1)?;
+    if next.distance >= LANDING_MIN_DEPTH {
+        return None;
+    }
+    // the riser's edge on each line, fitted by least squares: distance = a + b·lateral
+    let mut pts = Vec::with_capacity(BEARING_LINES.len());
+    for &l in &BEARING_LINES {
+        let r = first(l)?;
+        if (r.rise() - mid.rise()).abs() >= RISER_MIN {
+            return None;
+        }
+        pts.push((l, r.distance));
+    }
+    let n = pts.len() as f64;
+    let (ml, md) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
+    let sll: f64 = pts.iter().map(|p| (p.0 - ml).powi(2)).sum();
+    let b = pts.iter().map(|p| (p.0 - ml) * (p.1 - md)).sum::<f64>() / sll;
+    let worst = pts.iter().map(|p| (p.1 - md - b * (p.0 - ml)).abs()).fold(0.0, f64::max);
+    if worst > BEARING_FIT_M {
+        return None;
+    }
+    let bearing = -b.atan();
+    Some(if bearing.abs() < BEARING_MIN { 0.0 } else { bearing })
+}

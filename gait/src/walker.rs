@@ -13,6 +13,7 @@ use crate::curves::{step_curves, wrap, StepInput, SwingPath};
 use crate::database::KeyframeDatabase;
 use crate::error::{Error, Result};
 use crate::foothold::{Foothold, FootholdHit, FootholdProbe, MostPoints};
+use crate::footing::{fitting_heel, sole_count, Footing, Sole, FOOT_BREADTH_PER_STATURE};
 use crate::kinematics::{flat_foot_length, toe_contact_on_slope};
 use crate::kinematics::{leg_points_of, StanceContact};
 use crate::motion::step_frames;
@@ -112,6 +113,17 @@ pub struct WalkOptions {
 /// Japanese Building Standard Law's 15 cm for some private stairs, Order Art. 23; ADA
 /// §504.2 asks 280 mm); two edges closer than this are one ragged scanned nosing.
 const MIN_TREAD: f64 = 0.12;
+
+/// Step lengths (shares of the stride) tried last in a corner sharper than θ_turn^max: a
+/// turn nearly on the spot, as people turn on a half landing (a 180° turn at 40° a step
+/// takes five steps; a 1.2 m landing holds no five full steps).
+const PIVOT_SCALES: [f64; 2] = [0.25, 0.1];
+/// A landing foot whose toe tip lies this far below its tread (m) is lifted to stand on its
+/// forefoot: 3 mm, below the scans' noise but above the solver's 5 mm heel tolerance's
+/// share at the toe.
+const FOREFOOT_SINK_M: f64 = 0.003;
+/// Turns smaller than this (radians, 5°) have no fallback turns: straight on is as good.
+const FALLBACK_TURN_MIN: f64 = 0.087;
 
 /// How a stair is walked.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -649,11 +661,31 @@ impl Walker {
         if !reach_target.is_finite() {
             return Err(Error::NonFiniteTrajectory { index: 0, point: reach_target });
         }
-        let sk = self.body.skeleton();
-        let x_hs = leg_points_of(sk, &state.pose, state.swing).heel;
         let turn = self
             .wanted_turn(state, reach_target, options)
             .clamp(-options.max_turn, options.max_turn);
+        self.foothold_turning(surface, foothold, state, turn, scale, options)
+    }
+
+    /// B2 for one step length and a given turn θ_turn (radians, left positive, within
+    /// θ_turn^max): the probe p_f = w·v + x_hs and the foothold there.
+    ///
+    /// # Errors
+    /// [`Error::InvalidOption`] for a turn beyond θ_turn^max or not finite.
+    pub fn foothold_turning(
+        &self,
+        surface: &dyn WalkSurface,
+        foothold: &dyn Foothold,
+        state: &WalkState,
+        turn: f64,
+        scale: f64,
+        options: &WalkOptions,
+    ) -> Result<FootholdSearch> {
+        if !(turn.abs() <= options.max_turn + 1e-12) {
+            return Err(Error::InvalidOption { field: "turn", value: turn });
+        }
+        let sk = self.body.skeleton();
+        let x_hs = leg_points_of(sk, &state.pose, state.swing).heel;
         let heading = state.heading + turn;
         let v = DVec2::new(heading.cos(), heading.sin());
         let stance_z = state.stance_heel.z;
@@ -782,6 +814,38 @@ impl Walker {
         Ok(search)
     }
 
+    /// B2 for a pivot: the swing heel put down beside the stance heel (a step width to the
+    /// side, no step forward), turned by `turn`, on the stance surface: how people turn on
+    /// a landing too small for a turning step.
+    fn pivot_foothold(
+        &self,
+        surface: &dyn WalkSurface,
+        foothold: &dyn Foothold,
+        state: &WalkState,
+        turn: f64,
+    ) -> FootholdSearch {
+        let sk = self.body.skeleton();
+        let x_hs = leg_points_of(sk, &state.pose, state.swing).heel;
+        let heading = state.heading + turn;
+        let v = DVec2::from_angle(heading);
+        let beside = state.stance_heel.truncate() + self.profile.landing(state.swing).y * v.perp();
+        let probe = FootholdProbe {
+            point: beside.extend(state.stance_heel.z),
+            radius: self.profile.stride().min(0.1),
+            half_height: RISER_MIN,
+        };
+        FootholdSearch {
+            turn,
+            heading,
+            stride: (beside - x_hs.truncate()).length(),
+            probe,
+            hit: foothold.find(surface, &probe),
+            stair: None,
+            blocked: None,
+            landing_grade: 0.0,
+        }
+    }
+
     /// B2 on a stair: the tread whose points fill C_F best at the tread's height (C_F put at
     /// the tread's middle, no taller than half the risers either side, so a neighbouring
     /// tread cannot win), the heel target at `heel` on it.
@@ -892,6 +956,27 @@ impl Walker {
         Ok((posture, contact))
     }
 
+    /// [`stairs::flight_turn`] from the stance foot's middle along the heading.
+    fn flight_turn(
+        &self,
+        surface: &dyn WalkSurface,
+        state: &WalkState,
+        options: &WalkOptions,
+    ) -> Option<f64> {
+        let dir = DVec2::from_angle(state.heading);
+        let foot = flat_foot_length(self.body.skeleton(), state.swing);
+        let origin = state.stance_heel + (0.5 * foot * dir).extend(0.0);
+        let reach = self.profile.landing(state.swing).x * REACH_SLACK;
+        crate::stairs::flight_turn(surface, origin, dir, reach, options.max_step_height)
+    }
+
+    /// The sole of the `side` foot (see [`crate::footing`]).
+    fn sole(&self, side: Side) -> Sole {
+        let sk = self.body.skeleton();
+        let breadth = FOOT_BREADTH_PER_STATURE * self.body.dimensions().stature;
+        Sole { length: flat_foot_length(sk, side), half_width: 0.5 * breadth }
+    }
+
     /// The turn toward `reach_target` before clamping to θ_turn^max (radians, + left),
     /// measured from where [`WalkOptions::steer_from`] says.
     fn wanted_turn(&self, state: &WalkState, reach_target: DVec3, options: &WalkOptions) -> f64 {
@@ -920,15 +1005,24 @@ impl Walker {
         reach_target: DVec3,
         options: &WalkOptions,
     ) -> Result<StepOutcome> {
+        if !reach_target.is_finite() {
+            return Err(Error::NonFiniteTrajectory { index: 0, point: reach_target });
+        }
         let sk = self.body.skeleton();
         let mut timings = StageTimings::default();
         let mut first_probe = None;
         let mut unreachable: Option<(DVec3, f64)> = None;
+        // the first foothold refused because the sole does not fit there
+        let mut off_edge: Option<DVec3> = None;
         // A corner sharper than θ_turn^max cannot be turned in one step: the walker shortens
         // the step by θ_turn^max / θ_wanted (never below the shortest step scale), so the
         // next steps turn on a smaller radius (r = stride / (2 sin(θ/2))) instead of
         // overshooting the corner: on a switchback landing a full stride lands off it.
-        let wanted = self.wanted_turn(state, reach_target, options).abs();
+        let wanted = if self.flight_turn(surface, state, options).is_some() {
+            0.0
+        } else {
+            self.wanted_turn(state, reach_target, options).abs()
+        };
         let shortest = options.step_scales.iter().copied().fold(f64::INFINITY, f64::min);
         let corner_cap = if wanted > options.max_turn {
             (options.max_turn / wanted).max(shortest)
@@ -936,23 +1030,108 @@ impl Walker {
             f64::INFINITY
         };
         let mut scales: Vec<f64> = options.step_scales.iter().map(|&s| s.min(corner_cap)).collect();
+        if corner_cap.is_finite() {
+            // turning on the spot, as on a half landing: the shortest steps last
+            scales.extend(PIVOT_SCALES.iter().filter(|&&p| p < shortest));
+        }
         scales.dedup();
-        for scale in scales {
+        // The turn toward the reach target first; where no step length of it finds ground
+        // (a landing that turns, winders, a narrow stair's open side), half that turn, then
+        // straight on: the next step turns the rest.
+        let wanted_turn = self.wanted_turn(state, reach_target, options);
+        let toward = wanted_turn.clamp(-options.max_turn, options.max_turn);
+        // On a flight the feet stay square to the treads; the turn toward the target waits
+        // for the landing (or, on winders, comes with the risers' bearing).
+        let square = self.flight_turn(surface, state, options);
+        let turn = square.map_or(toward, |t| t.clamp(-options.max_turn, options.max_turn));
+        let mut turns = vec![turn];
+        if turn.abs() > FALLBACK_TURN_MIN {
+            turns.extend([0.5 * turn, 0.0]);
+        }
+        if square.is_some() && (toward - turn).abs() > FALLBACK_TURN_MIN {
+            turns.push(toward);
+        }
+        let first_turn = turns[0];
+        let mut blocked = None;
+        // each turn at each step length; last, in a sharp corner, each turn as a pivot (the
+        // feet side by side)
+        let tries = turns
+            .iter()
+            .flat_map(|&t| scales.iter().map(move |&s| (t, Some(s))))
+            .chain(turns.iter().filter(|_| corner_cap.is_finite()).map(|&t| (t, None)));
+        for (turn, scale) in tries {
             let t = Instant::now();
-            let search = self.foothold(surface, foothold, state, reach_target, scale, options)?;
+            let mut search = match scale {
+                Some(scale) => {
+                    self.foothold_turning(surface, foothold, state, turn, scale, options)?
+                }
+                None => self.pivot_foothold(surface, foothold, state, turn),
+            };
             timings.b2 += t.elapsed().as_secs_f64();
             first_probe.get_or_insert(search.probe.point);
+            // A riser too high this way: another turn or length may avoid it (an open side
+            // seen while turning on a landing); if none does, the walk stops at it.
             if let Some(b) = search.blocked {
-                return Ok(StepOutcome::Stopped(StopReason::StepTooHigh {
-                    step: state.steps,
-                    riser_m: b.riser_m,
-                    at: b.at,
-                    limit_m: options.max_step_height,
-                }));
+                if turn == first_turn {
+                    blocked.get_or_insert(b);
+                }
+                continue;
             }
-            let Some(hit) = search.hit else { continue };
+            let Some(mut hit) = search.hit else { continue };
+            // The whole sole on the tread it aims for, never in a riser or over an edge.
+            let footing = Footing {
+                target_z: hit.target.z,
+                rise: search.stair.map_or(0.0, |s| s.rise),
+                max_step: options.max_step_height,
+                grade: search.landing_grade,
+            };
+            let dir = DVec2::from_angle(search.heading);
+            match fitting_heel(surface, hit.target, dir, self.sole(state.swing), &footing) {
+                Some(heel) => hit.target = heel,
+                None => {
+                    off_edge.get_or_insert(hit.target);
+                    continue;
+                }
+            }
+            search.hit = Some(hit);
             let t = Instant::now();
-            let (posture, contact) = self.posture_and_contact(state, &search, options)?;
+            let (mut posture, mut contact) = self.posture_and_contact(state, &search, options)?;
+            // The foot lands turned by the keyframes' toe-out, not along the heading: check
+            // the sole where F_t puts it, and if it no longer fits, fit it along the foot
+            // and solve once more.
+            let sole = self.sole(state.swing);
+            let landed = |pose: &Pose| {
+                let p = leg_points_of(sk, pose, state.swing);
+                (p.heel, DVec2::from_angle(p.yaw()))
+            };
+            let (heel, along) = landed(&posture.pose);
+            if posture.converged
+                && !sole_count(surface, heel.truncate(), along, sole, &footing).fits()
+            {
+                let Some(moved) = fitting_heel(surface, hit.target, along, sole, &footing) else {
+                    off_edge.get_or_insert(hit.target);
+                    continue;
+                };
+                hit.target = moved;
+                search.hit = Some(hit);
+                (posture, contact) = self.posture_and_contact(state, &search, options)?;
+                let (heel, along) = landed(&posture.pose);
+                if !sole_count(surface, heel.truncate(), along, sole, &footing).fits() {
+                    off_edge.get_or_insert(hit.target);
+                    continue;
+                }
+            }
+            // A foot the ankle cannot level on a steep short going lands toes down: put its
+            // forefoot on the tread and lift the heel over the nosing instead, as people do.
+            if posture.converged && search.stair.is_some() {
+                let tip = leg_points_of(sk, &posture.pose, state.swing).toe_tip;
+                let sinks = hit.target.z - tip.z;
+                if sinks > FOREFOOT_SINK_M {
+                    hit.target.z += sinks;
+                    search.hit = Some(hit);
+                    (posture, contact) = self.posture_and_contact(state, &search, options)?;
+                }
+            }
             timings.b3 += t.elapsed().as_secs_f64();
             if !posture.converged {
                 unreachable = Some((hit.target, posture.error));
@@ -986,6 +1165,14 @@ impl Walker {
             })));
         }
         let position = state.pose.root_position;
+        if let Some(b) = blocked {
+            return Ok(StepOutcome::Stopped(StopReason::StepTooHigh {
+                step: state.steps,
+                riser_m: b.riser_m,
+                at: b.at,
+                limit_m: options.max_step_height,
+            }));
+        }
         Ok(StepOutcome::Stopped(match unreachable {
             Some((target, error)) => {
                 StopReason::Unreachable { step: state.steps, position, target, error }
@@ -993,7 +1180,7 @@ impl Walker {
             None => StopReason::NoFoothold {
                 step: state.steps,
                 position,
-                probe: first_probe.unwrap_or(position),
+                probe: off_edge.or(first_probe).unwrap_or(position),
             },
         }))
     }

@@ -55,7 +55,10 @@ pub struct GraphParams {
     /// 16-neighbour lattice (straight, diagonal, knight's move), whose paths are at most
     /// about 3 % longer than straight lines.
     pub link_spacings: f64,
-    /// Largest level change an edge may have (m), up or down. Default 0.2.
+    /// Largest level change an edge may have (m), up or down: the graph keeps every step
+    /// some body may take, and each route profile refuses what its own body cannot.
+    /// Default 0.3: the riser a tall adult walks (0.30 × leg length, `dhm::capacity`, is
+    /// 0.30 m for a 2 m man).
     pub max_step_m: f64,
     /// Height measurement tolerance added to every height comparison (m). Default 0.01.
     pub height_tolerance_m: f64,
@@ -92,7 +95,7 @@ impl Default for GraphParams {
         Self {
             spacing_m: 0.25,
             link_spacings: 2.3,
-            max_step_m: 0.2,
+            max_step_m: 0.3,
             height_tolerance_m: 0.01,
             step_min_m: 0.03,
             flat_grade: 0.02,
@@ -562,6 +565,18 @@ fn gradient(nodes: &[Node], grid: &NodeGrid, i: usize, link: f64) -> DVec2 {
     }
 }
 
+/// True when the straight way from `a` to `b` (a step edge) crosses one riser: every
+/// surface under it lies at the height of one end or the other. An edge over a whole tread
+/// (two low risers within the step limit) would call two risers one step.
+fn one_riser<W: WalkSurface + ?Sized>(env: &W, a: DVec3, b: DVec3, step_min_m: f64) -> bool {
+    let reach = (b.z - a.z).abs() * 0.5 + step_min_m;
+    [0.25, 0.5, 0.75].iter().all(|&t| {
+        let p = a.lerp(b, t);
+        env.support(p.truncate(), p.z, reach)
+            .is_none_or(|s| (s.z - a.z).abs() < step_min_m || (s.z - b.z).abs() < step_min_m)
+    })
+}
+
 /// The edges from node `i` to its neighbours with higher ids.
 fn edges_of<W>(
     env: &W,
@@ -615,6 +630,9 @@ where
         let mid = (a + b) * 0.5;
         let over_gap = env.support(mid.truncate(), mid.z, d.z.abs() * 0.5 + 0.03).is_none();
         if over_gap && step >= p.step_min_m {
+            continue;
+        }
+        if step >= p.step_min_m && !one_riser(env, a, b, p.step_min_m) {
             continue;
         }
         // Free half-width along the edge, and whether the straight way is free at all.

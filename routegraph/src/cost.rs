@@ -139,13 +139,14 @@ impl Default for Profile {
 }
 
 impl Profile {
-    /// An adult walker: 0.55 m wide (half-width 0.275 m), steps up to 0.2 m, slopes up
-    /// to 1:3, plain shortest way.
+    /// An adult walker: 0.55 m wide (half-width 0.275 m), steps up to 0.27 m (the riser a
+    /// 1.75 m adult walks: 0.30 × leg length, `dhm::capacity`; accessibility's profiles set
+    /// it from their own body), slopes up to 1:3, plain shortest way.
     pub fn adult() -> Self {
         Self {
             name: "adult".into(),
             half_width_m: 0.275,
-            max_step_m: 0.2,
+            max_step_m: 0.27,
             max_grade: 1.0 / 3.0,
             comfort_half_width_m: 0.0,
             narrow_penalty: 0.0,

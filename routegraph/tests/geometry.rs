@@ -160,20 +160,22 @@ fn without_a_ramp_the_wheelchair_has_no_route_and_is_told_why() {
         }
         other => panic!("{other:?}"),
     }
-    // Risers over the step limit stop the walker too.
-    let w = stair_hall(3, 0.25, None);
+    // Risers over the walker's step (0.27 m, plus the 1 cm tolerance) stop it too; the
+    // graph keeps them (up to 0.3 m), for taller bodies.
+    let w = stair_hall(3, 0.29, None);
     let g = graph(&w);
-    let b = DVec3::new(12.0, 3.0, 0.75);
+    assert!(g.edges().iter().any(|e| e.is_step() && e.step_m > 0.28));
+    let b = DVec3::new(12.0, 3.0, 0.87);
     assert!(matches!(plan(&w, &g, a, b, &Profile::adult()), Err(Error::NoRoute { .. })));
 }
 
 #[test]
 fn a_ramp_too_steep_for_the_profile_is_refused() {
     // 1:8 is too steep for the wheelchair profile (1:10), not for a walker. The stair's
-    // 0.3 m risers are no way at all.
-    let w = stair_hall(2, 0.3, Some(8.0));
+    // 0.35 m risers, beyond any body's step, are not in the graph at all.
+    let w = stair_hall(2, 0.35, Some(8.0));
     let g = graph(&w);
-    let (a, b) = (DVec3::new(1.0, 5.1, 0.0), DVec3::new(13.0, 5.1, 0.6));
+    let (a, b) = (DVec3::new(1.0, 5.1, 0.0), DVec3::new(13.0, 5.1, 0.7));
     let walker = plan(&w, &g, a, b, &Profile::adult()).expect("walker");
     assert!(walker.route.max_grade > 0.11 && walker.route.steps_up == 0);
     match plan(&w, &g, a, b, &Profile::wheelchair()) {

@@ -1,7 +1,7 @@
 //! Exact analytic walk surfaces for tests, benches and examples: a floor, a straight stair
-//! and a ramp, all running along +X, described by their height profile z(x) and sampled
-//! as a scanner would see them (points on a 2 cm lattice), implementing
-//! [`pointenv::WalkSurface`] exactly.
+//! and a ramp running along +X, described by their height profile z(x) ([`ProfileSurface`]),
+//! and stairs in plan, straight, L, U and winder ([`PlanSurface`]), sampled as a scanner
+//! would see them (points on a 2 cm lattice), implementing [`pointenv::WalkSurface`] exactly.
 //!
 //! ```
 //! use gait::testing::ProfileSurface;
@@ -12,6 +12,10 @@
 //! assert_eq!(stair.support(DVec2::new(0.3, 0.0), 0.3, 0.1).unwrap().z, 0.34);
 //! assert_eq!(stair.nosings().len(), 5);
 //! ```
+
+mod plan;
+
+pub use plan::{PlanSurface, StairShape, Tread, Turn};
 
 use glam::{DVec2, DVec3};
 use pointenv::{Cylinder, RegionHit, RegionId, Support, SurfaceSample, WalkSurface};

@@ -1,0 +1,232 @@
+//! Whether a foot put down at a heel target rests on the surface it aims for: its sole,
+//! sampled, must lie on that surface, never inside a riser or over an edge. A foothold
+//! that fails is moved a few centimetres (back, forward, sideways) to the nearest place
+//! where the sole fits, or refused.
+//!
+//! Each sample of the sole (three rows across the foot, heel to toe tip) is
+//! - **on** the target surface: a support within [`ON_SURFACE_M`] of the target height;
+//! - **inside** something: a surface above it by more than that (a riser, a wall's foot):
+//!   never allowed;
+//! - **over** a lower surface: allowed where people let the foot overhang, within one riser:
+//!   the heel over the nosing below going up a going shorter than the foot, the toes over
+//!   the nosing ahead going down; anywhere else, and for any drop beyond the profile's
+//!   largest step, it is a foot beside an edge and refused;
+//! - **unknown**: no surface at all under it: on the sole's outline an open side with
+//!   nothing seen below (refused, as a foot beside an edge); inside the outline one such
+//!   sample is tolerated, as scans have holes.
+
+use glam::{DVec2, DVec3};
+use pointenv::WalkSurface;
+
+/// A sample is on the target surface within this height (m): 1.5 cm, the landing
+/// tolerance for a heel on its tread, and above a scanned floor's few-millimetre noise.
+pub const ON_SURFACE_M: f64 = 0.015;
+/// Foot breadth as a share of stature: 0.055 (Drillis & Contini 1966, body segment
+/// lengths as fractions of height); half of it either side of the foot's axis.
+pub const FOOT_BREADTH_PER_STATURE: f64 = 0.055;
+/// Samples inside the sole's outline with no surface under them that a sole may have:
+/// scans have holes.
+const UNKNOWN_ALLOWED: usize = 1;
+/// Share of the foot's length, from the heel, that may overhang the nosing below going up.
+const HEEL_ZONE: f64 = 0.45;
+/// Share of the foot's length, from the heel, beyond which the forefoot may overhang going
+/// down: half, the ball of the foot (≈ 0.7 of its length) over the nosing, as people
+/// descend treads shorter than their feet.
+const TOE_ZONE: f64 = 0.5;
+/// Fewest samples (of 13) on the target surface: the heel's row and the midfoot's, or the
+/// forefoot's two rows overhanging.
+const ON_MIN: usize = 5;
+
+/// The sole of a foot: its length from the heel point to the toe tip and its half breadth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sole {
+    /// Heel point to toe tip, m.
+    pub length: f64,
+    /// Half the foot's breadth, m.
+    pub half_width: f64,
+}
+
+/// How a foot meets a surface: which way the step goes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Footing {
+    /// Height of the surface the foot aims for, m.
+    pub target_z: f64,
+    /// The step's riser, m: positive up, negative down, 0 on the level.
+    pub rise: f64,
+    /// The profile's largest step, m: a lower surface farther down is an edge.
+    pub max_step: f64,
+    /// Grade of the target surface along the foot (rise over run; 0 on the level): the
+    /// sole follows a ramp.
+    pub grade: f64,
+}
+
+/// What the samples of a sole found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SoleCount {
+    /// On the target surface.
+    pub on: usize,
+    /// Inside a higher surface.
+    pub inside: usize,
+    /// Over a lower surface where the foot may overhang.
+    pub overhang: usize,
+    /// Beside an edge: over a lower surface where it may not, or over a drop.
+    pub off: usize,
+    /// Nothing under it.
+    pub unknown: usize,
+}
+
+impl SoleCount {
+    /// The sole fits: nothing inside or off, the holes few, and enough of the sole on the
+    /// target surface.
+    pub fn fits(&self) -> bool {
+        self.inside == 0 && self.off == 0 && self.unknown <= UNKNOWN_ALLOWED && self.on >= ON_MIN
+    }
+}
+
+/// Classifies the sole's samples for a foot with its heel at `heel` (xy) pointing along
+/// `dir` (unit).
+pub fn sole_count(
+    surface: &dyn WalkSurface,
+    heel: DVec2,
+    dir: DVec2,
+    sole: Sole,
+    footing: &Footing,
+) -> SoleCount {
+    let mut count = SoleCount::default();
+    for along in [0.0, 0.3, 0.55, 0.8, 1.0] {
+        let z = footing.target_z + footing.grade * along * sole.length;
+        for across in [-0.8, 0.0, 0.8] {
+            // the toe tip is narrower than the forefoot: its outer rows are left out
+            if along > 0.9 && across != 0.0 {
+                continue;
+            }
+            let xy = heel + along * sole.length * dir + across * sole.half_width * dir.perp();
+            if surface.support(xy, z, ON_SURFACE_M).is_some() {
+                count.on += 1;
+                continue;
+            }
+            let reach = footing.max_step.max(footing.rise.abs()) + ON_SURFACE_M;
+            match surface.support_below(xy.extend(z + reach), 0.0) {
+                Some(s) if s.z > z => count.inside += 1,
+                Some(s) => {
+                    let drop = z - s.z;
+                    let riser = footing.rise.abs() + ON_SURFACE_M;
+                    let may = (footing.rise > 0.0 && along <= HEEL_ZONE)
+                        || (footing.rise < 0.0 && along >= TOE_ZONE);
+                    if may && drop <= riser {
+                        count.overhang += 1;
+                    } else {
+                        count.off += 1;
+                    }
+                }
+                // nothing under the sole's outline is an open edge; inside it, a scan's hole
+                None if across != 0.0 || along == 0.0 || along == 1.0 => count.off += 1,
+                None => count.unknown += 1,
+            }
+        }
+    }
+    count
+}
+
+/// Offsets tried, in order, when a sole does not fit where B2 put it: (along, across) the
+/// heading, m. Small moves first; along before across, since a tread's depth is what a
+/// stair constrains most.
+const NUDGES: [(f64, f64); 13] = [
+    (0.0, 0.0),
+    (-0.03, 0.0),
+    (0.03, 0.0),
+    (0.0, -0.03),
+    (0.0, 0.03),
+    (-0.06, 0.0),
+    (0.06, 0.0),
+    (0.0, -0.06),
+    (0.0, 0.06),
+    (-0.03, -0.05),
+    (-0.03, 0.05),
+    (0.0, -0.1),
+    (0.0, 0.1),
+];
+
+/// The heel target nearest `heel` (by [`NUDGES`]) where the sole fits, with the height of
+/// the surface under the heel's (or, overhanging, the midfoot's) point; `None` if no nudge
+/// fits. B2's own placement comes first: it keeps the toe short of the next riser as the
+/// scan's ragged nosing shows it, which the sole's samples cannot see as well.
+pub fn fitting_heel(
+    surface: &dyn WalkSurface,
+    heel: DVec3,
+    dir: DVec2,
+    sole: Sole,
+    footing: &Footing,
+) -> Option<DVec3> {
+    NUDGES.iter().find_map(|&(a, c)| {
+        let xy = heel.truncate() + a * dir + c * dir.perp();
+        if !sole_count(surface, xy, dir, sole, footing).fits() {
+            return None;
+        }
+        let mid = xy + 0.5 * sole.length * dir;
+        let s = surface
+            .support(xy, footing.target_z, ON_SURFACE_M)
+            .or_else(|| surface.support(mid, footing.target_z, ON_SURFACE_M))?;
+        Some(xy.extend(s.z))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::ProfileSurface;
+
+    const SOLE: Sole = Sole { length: 0.26, half_width: 0.048 };
+
+    #[test]
+    fn a_foot_on_the_floor_fits_and_one_across_a_riser_does_not() {
+        let stair = ProfileSurface::stair(0.17, 0.28, 4);
+        let level = Footing { target_z: 0.0, rise: 0.0, max_step: 0.27, grade: 0.0 };
+        let c = sole_count(&stair, DVec2::new(-1.0, 0.0), DVec2::X, SOLE, &level);
+        assert!(c.fits(), "{c:?}");
+        // toes into the first riser at x = 0
+        let c = sole_count(&stair, DVec2::new(-0.1, 0.0), DVec2::X, SOLE, &level);
+        assert!(c.inside > 0 && !c.fits(), "{c:?}");
+        // and B2's nudge moves it back
+        let h = fitting_heel(&stair, DVec3::new(-0.25, 0.0, 0.0), DVec2::X, SOLE, &level);
+        assert!(h.is_some_and(|h| h.x + SOLE.length < 0.0), "{h:?}");
+    }
+
+    #[test]
+    fn heels_overhang_up_a_short_going_and_toes_down_it() {
+        // goings of 0.2 m under a 0.26 m foot
+        let stair = ProfileSurface::stair(0.17, 0.2, 4);
+        let up = Footing { target_z: 0.17, rise: 0.17, max_step: 0.27, grade: 0.0 };
+        // forefoot on tread 1 (x 0–0.2), heel over the floor
+        let c = sole_count(&stair, DVec2::new(-0.07, 0.0), DVec2::X, SOLE, &up);
+        assert!(c.fits() && c.overhang > 0, "{c:?}");
+        let down = Footing { target_z: 0.17, rise: -0.17, max_step: 0.27, grade: 0.0 };
+        // heel on tread 1, toes over the floor below, walking -X
+        let c = sole_count(&stair, DVec2::new(0.17, 0.0), -DVec2::X, SOLE, &down);
+        assert!(c.fits() && c.overhang > 0, "{c:?}");
+        // the same foot with its heel over the edge going down does not fit
+        let c = sole_count(&stair, DVec2::new(-0.02, 0.0), DVec2::X, SOLE, &down);
+        assert!(!c.fits(), "{c:?}");
+    }
+
+    #[test]
+    fn a_sole_follows_a_ramp() {
+        let ramp = ProfileSurface::ramp(1.0 / 8.0, 0.5);
+        let z = 0.125; // heel at x = 1
+        let flat = Footing { target_z: z, rise: 0.0, max_step: 0.27, grade: 0.0 };
+        let along = Footing { grade: 1.0 / 8.0, ..flat };
+        assert!(!sole_count(&ramp, DVec2::new(1.0, 0.0), DVec2::X, SOLE, &flat).fits());
+        assert!(sole_count(&ramp, DVec2::new(1.0, 0.0), DVec2::X, SOLE, &along).fits());
+    }
+
+    #[test]
+    fn a_foot_beside_an_open_side_does_not_fit() {
+        let floor = ProfileSurface::flat(); // 1.5 m either side of y = 0, nothing beyond
+        let level = Footing { target_z: 0.0, rise: 0.0, max_step: 0.27, grade: 0.0 };
+        let c = sole_count(&floor, DVec2::new(0.0, 1.48), DVec2::X, SOLE, &level);
+        assert!(c.off > 0 && !c.fits(), "{c:?}");
+        let h = fitting_heel(&floor, DVec3::new(0.0, 1.49, 0.0), DVec2::X, SOLE, &level);
+        // the outer rows (0.8 of the half breadth) on the floor
+        assert!(h.is_some_and(|h| h.y + 0.8 * SOLE.half_width <= 1.5), "{h:?}");
+    }
+}
