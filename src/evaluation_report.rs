@@ -416,6 +416,14 @@ pub fn building_table_text(table: &BuildingTable) -> String {
     }
     let _ = writeln!(
         text,
+        "\nevery stair and ramp of the model: {} violations",
+        table.audit_violations
+    );
+    for f in table.audit.iter().filter(|f| f.severity != Severity::Info) {
+        let _ = writeln!(text, "  {}: {}", f.rule, f.message);
+    }
+    let _ = writeln!(
+        text,
         "\n{} evaluations under {} in {:.2} s ({:.0} a minute)",
         table.rows.len(),
         table.rules,

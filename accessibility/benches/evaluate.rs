@@ -62,6 +62,7 @@ fn bench(c: &mut Criterion) {
         to: b,
         plan: Some(&plan),
         route_error: None,
+        refused_way: None,
         walk: Some(&walk),
         body: Some(walker.body()),
         profile: &profile,

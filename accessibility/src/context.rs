@@ -26,6 +26,12 @@ pub struct Context<'a> {
     /// Why no route was found, when none was (the route planner's message, extended by
     /// the evaluator with the stair or step that blocks the way when it knows it).
     pub route_error: Option<&'a str>,
+    /// When the profile's route was refused: the way its body would take with its step and
+    /// slope limits lifted (the route graph's highest step and steepest slope allowed), on
+    /// which lie the stairs, steps and ramps that refuse it. Found for the profile, never
+    /// for the rules: it decides which stairs and ramps are audited, not whether a route
+    /// exists.
+    pub refused_way: Option<&'a Plan>,
     /// The simulated walk, for profiles that walk and a route found.
     pub walk: Option<&'a Walk>,
     /// The walker's body (for body segments and clearances).
@@ -62,5 +68,33 @@ impl<'a> Context<'a> {
     /// True when the route walks on region `r`.
     pub fn route_uses_region(&self, r: u32) -> bool {
         self.route_nodes().any(|n| n.region == r)
+    }
+
+    /// The way whose stairs and ramps are audited: the route, or when it was refused, the
+    /// [refused way](Context::refused_way). Stairs and ramps are judged on it whatever the
+    /// walk does.
+    pub fn audited_way(&self) -> Option<&'a Plan> {
+        self.plan.or(self.refused_way)
+    }
+
+    /// The audited way's nodes in walking order.
+    pub fn audited_nodes(&self) -> impl Iterator<Item = &'a Node> + 'a {
+        let graph = self.graph;
+        self.audited_way()
+            .into_iter()
+            .flat_map(|p| p.route.nodes.iter())
+            .filter_map(move |&n| graph.node(n))
+    }
+
+    /// The audited way's edges in walking order, each with its id and the node it is
+    /// walked from.
+    pub fn audited_edges(&self) -> Vec<(u32, &'a Edge, u32)> {
+        let Some(plan) = self.audited_way() else { return Vec::new() };
+        plan.route
+            .edges
+            .iter()
+            .zip(plan.route.nodes.iter())
+            .filter_map(|(&id, &from)| self.graph.edge(id).map(|e| (id, e, from)))
+            .collect()
     }
 }

@@ -9,7 +9,7 @@ use routegraph::{plan_route, Plan, PlanOptions, RouteGraph};
 use serde::{Deserialize, Serialize};
 
 use crate::context::Context;
-use crate::criteria::{default_criteria, route_flights, Criterion};
+use crate::criteria::{blockers, default_criteria, refusal_reason, Criterion};
 use crate::error::{Error, Result};
 use crate::finding::{Finding, Severity};
 use crate::profile::Profile;
@@ -86,6 +86,9 @@ pub struct Outcome {
     pub evaluation: Evaluation,
     /// The route and its trajectory, when one was found.
     pub plan: Option<Plan>,
+    /// When the route was refused: the way the profile's body would take with its step and
+    /// slope limits lifted ([`Context::refused_way`]).
+    pub refused_way: Option<Plan>,
     /// The walk, for a walking profile with a route.
     pub walk: Option<Walk>,
 }
@@ -207,23 +210,29 @@ impl Evaluator {
         let t0 = Instant::now();
         let route = self.profile.route_profile();
         let planned = plan_route(model, graph, from, to, &route, &self.plan_options);
-        let route_s = t0.elapsed().as_secs_f64();
-        let (plan, reason) = match planned {
-            Ok(plan) => (Some(plan), None),
-            Err(e @ (routegraph::Error::NoRoute { .. } | routegraph::Error::NoRoomAt { .. })) => {
-                let mut reason = e.to_string();
-                if let Some(why) = self.blocking_steps(model, graph, from, to) {
-                    reason = format!("{why}; {reason}");
-                }
-                (None, Some(reason))
+        let (plan, refused_way, reason) = match planned {
+            Ok(plan) => (Some(plan), None, None),
+            Err(e @ routegraph::Error::NoRoute { .. }) => {
+                let way = self.refused_way(model, graph, from, to);
+                (None, way, Some(e.to_string()))
             }
+            // No room for the body at an end: no way to audit, whatever its stairs.
+            Err(e @ routegraph::Error::NoRoomAt { .. }) => (None, None, Some(e.to_string())),
             Err(e) => return Err(e.into()),
         };
-        let (mut e, walk) =
-            self.evaluate_plan_traced(model, graph, from, to, plan.as_ref(), reason.as_deref())?;
+        let route_s = t0.elapsed().as_secs_f64();
+        let (mut e, walk) = self.evaluate_plan_traced(
+            model,
+            graph,
+            from,
+            to,
+            plan.as_ref(),
+            refused_way.as_ref(),
+            reason.as_deref(),
+        )?;
         e.seconds.prepend([("route".to_string(), route_s)]);
         e.seconds.push("evaluation", t0.elapsed().as_secs_f64());
-        Ok(Outcome { evaluation: e, plan, walk })
+        Ok(Outcome { evaluation: e, plan, refused_way, walk })
     }
 
     /// Walk a given plan (or none, with the reason) and run the criteria.
@@ -240,10 +249,13 @@ impl Evaluator {
         plan: Option<&Plan>,
         route_error: Option<&str>,
     ) -> Result<Evaluation> {
-        self.evaluate_plan_traced(model, graph, from, to, plan, route_error).map(|(e, _)| e)
+        self.evaluate_plan_traced(model, graph, from, to, plan, None, route_error).map(|(e, _)| e)
     }
 
-    /// [`Evaluator::evaluate_plan`], keeping the walk.
+    /// [`Evaluator::evaluate_plan`] with the refused way (when the route was refused),
+    /// keeping the walk. The reason of a refusal names what refuses the profile on the
+    /// refused way.
+    #[allow(clippy::too_many_arguments)]
     fn evaluate_plan_traced(
         &self,
         model: &EnvironmentModel,
@@ -251,6 +263,7 @@ impl Evaluator {
         from: DVec3,
         to: DVec3,
         plan: Option<&Plan>,
+        refused_way: Option<&Plan>,
         route_error: Option<&str>,
     ) -> Result<(Evaluation, Option<Walk>)> {
         if let Some(p) = plan {
@@ -275,18 +288,28 @@ impl Evaluator {
             _ => None,
         };
         seconds.push("walk", t.elapsed().as_secs_f64());
-        let ctx = Context {
+        let mut ctx = Context {
             model,
             graph,
             from,
             to,
             plan,
             route_error,
+            refused_way: plan.is_none().then_some(refused_way).flatten(),
             walk: walk.as_ref(),
             body: self.walker.as_ref().map(|w| w.body()),
             profile: &self.profile,
             rules: self.rules,
         };
+        // The planner's message, led by what on the refused way refuses the profile.
+        let named = ctx.route_error.and_then(|planner| {
+            let why = refusal_reason(&blockers(&ctx))?;
+            Some(format!("{why}; {planner}"))
+        });
+        if let Some(named) = &named {
+            ctx.route_error = Some(named);
+        }
+        let route_error = ctx.route_error;
         let t = Instant::now();
         let mut findings = Vec::new();
         let mut each = Vec::with_capacity(self.criteria.len());
@@ -304,7 +327,7 @@ impl Evaluator {
         let reason = route_error.map(str::to_string).or_else(|| {
             walk.as_ref().filter(|w| !w.reached).map(|w| {
                 w.stop.as_ref().map_or("the walk stopped short".to_string(), |s| {
-                    crate::criteria::describe_stop(s, model.stairs()).1
+                    crate::criteria::describe_stop(s, model).message
                 })
             })
         });
@@ -337,52 +360,32 @@ impl Evaluator {
         Ok((evaluation, walk))
     }
 
-    /// For a profile that takes no steps and found no route: whether a walker's way
-    /// exists and which stair or step is on it.
-    fn blocking_steps(
+    /// The way the profile's body would take from `from` to `to` were its step and slope
+    /// limits lifted to the route graph's highest step and steepest edge: its own width and
+    /// costs otherwise, so that the stairs and ramps that refuse it are the ones on its way.
+    /// When a place too narrow for the body is on every such way (a stair between parapets
+    /// the body brushes), its width is lifted too: the planner's message names the narrow
+    /// place, and the stairs and ramps on the way are still audited. `None` when even
+    /// that finds no way (the graph does not join start and goal).
+    fn refused_way(
         &self,
         model: &EnvironmentModel,
         graph: &RouteGraph,
         from: DVec3,
         to: DVec3,
-    ) -> Option<String> {
-        if self.profile.route.max_step_m > 0.0 {
-            return None;
-        }
-        let walker = routegraph::Profile::adult();
-        let plan = plan_route(model, graph, from, to, &walker, &self.plan_options).ok()?;
-        let ctx = Context {
-            model,
-            graph,
-            from,
-            to,
-            plan: Some(&plan),
-            route_error: None,
-            walk: None,
-            body: None,
-            profile: &self.profile,
-            rules: self.rules,
-        };
-        let flights = route_flights(&ctx);
-        if let Some(f) = flights.first() {
-            let at = f.risers.first().map_or(DVec3::ZERO, |r| r.1);
-            return Some(format!(
-                "the only way is by {} ({} risers, at ({:.2}, {:.2}, {:.2}))",
-                if f.stair.is_some() { f.name() } else { "a stair".to_string() },
-                f.risers.len(),
-                at.x,
-                at.y,
-                at.z
-            ));
-        }
-        let step = plan.route.edges.iter().filter_map(|&e| graph.edge(e)).find(|e| e.is_step())?;
-        let at = graph.node(step.a).map_or(DVec3::ZERO, |n| n.position);
-        Some(format!(
-            "the only way has a step of {:.0} mm at ({:.2}, {:.2}, {:.2})",
-            step.step_m * 1000.0,
-            at.x,
-            at.y,
-            at.z
-        ))
+    ) -> Option<Plan> {
+        let (step, grade) = graph
+            .edges()
+            .iter()
+            .fold((0.0f64, 0.0f64), |(s, g), e| (s.max(e.step_m), g.max(e.grade)));
+        let mut lifted = self.profile.route_profile();
+        lifted.max_step_m = lifted.max_step_m.max(step);
+        // 100 (rise over run): the steepest grade routegraph's Profile::validate accepts.
+        lifted.max_grade = lifted.max_grade.max(grade.min(100.0));
+        plan_route(model, graph, from, to, &lifted, &self.plan_options).ok().or_else(|| {
+            lifted.half_width_m = 0.0;
+            lifted.comfort_half_width_m = 0.0;
+            plan_route(model, graph, from, to, &lifted, &self.plan_options).ok()
+        })
     }
 }

@@ -11,7 +11,8 @@
 //!   source, severity, measured value, limit, location.
 //! * [`Evaluator`] routes, walks and runs the criteria: an [`Evaluation`] (serde; the JSON
 //!   schema is in the README), [`text_summary`] for people. [`evaluate_many`] does a whole
-//!   building, pairs × profiles, in parallel.
+//!   building, pairs × profiles, in parallel, and judges every stair and ramp of the model
+//!   once ([`audit_stairs_and_ramps`]).
 //!
 //! ```no_run
 //! use accessibility::{text_summary, Evaluator, Profile, RuleSet};
@@ -31,6 +32,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod audit;
 pub mod context;
 pub mod criteria;
 pub mod error;
@@ -42,6 +44,7 @@ pub mod report;
 pub mod rules;
 pub mod seconds;
 
+pub use audit::audit_stairs_and_ramps;
 pub use context::Context;
 pub use criteria::{default_criteria, whole_building_criteria, Criterion};
 pub use error::{Error, Result};

@@ -8,8 +8,10 @@ use rayon::prelude::*;
 use routegraph::RouteGraph;
 use serde::{Deserialize, Serialize};
 
+use crate::audit::audit_stairs_and_ramps;
 use crate::error::{Error, Result};
 use crate::evaluation::{Evaluation, Evaluator};
+use crate::finding::Finding;
 use crate::profile::Profile;
 use crate::rules::RuleSet;
 
@@ -110,6 +112,11 @@ pub struct BuildingTable {
     pub seconds: f64,
     /// Evaluations a minute achieved (pairs × profiles / minutes).
     pub walks_per_minute: f64,
+    /// Every stair and ramp of the model judged once, whether any route reaches it
+    /// ([`audit_stairs_and_ramps`]).
+    pub audit: Vec<Finding>,
+    /// Violations among `audit`.
+    pub audit_violations: usize,
 }
 
 impl BuildingTable {
@@ -124,8 +131,9 @@ impl BuildingTable {
     }
 }
 
-/// Evaluates every pair for every profile under `rules`, in parallel (rayon). A pair that
-/// fails on bad input gives a row with its `error`, not a failed table.
+/// Evaluates every pair for every profile under `rules`, in parallel (rayon), and judges
+/// every stair and ramp of the model once ([`BuildingTable::audit`]). A pair that fails on
+/// bad input gives a row with its `error`, not a failed table.
 ///
 /// # Errors
 /// [`Error::NothingToEvaluate`] without pairs or profiles; [`Error::InvalidProfile`] and
@@ -168,6 +176,8 @@ pub fn evaluate_many(
             Row::of(pair, &ev.profile().name, r, t.elapsed().as_secs_f64())
         })
         .collect();
+    let audit = audit_stairs_and_ramps(model, graph, rules);
+    let audit_violations = audit.iter().filter(|f| f.is_violation()).count();
     let seconds = t.elapsed().as_secs_f64();
     let n = rows.len() as f64;
     Ok(BuildingTable {
@@ -177,5 +187,7 @@ pub fn evaluate_many(
         rows,
         seconds,
         walks_per_minute: if seconds > 0.0 { n / seconds * 60.0 } else { f64::INFINITY },
+        audit,
+        audit_violations,
     })
 }

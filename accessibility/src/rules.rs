@@ -52,8 +52,29 @@ pub mod ada2010 {
     pub const RISER_MAX_M: f64 = 0.180;
     /// §504.2 Treads: 11 in = 280 mm minimum depth.
     pub const TREAD_MIN_M: f64 = 0.280;
+    // §504.3 (open risers not permitted) is not judged: a scan cannot tell an open riser
+    // from a riser face the scanner did not see.
     /// §304.3.1 Turning space, circular: 60 in = 1525 mm diameter.
     pub const TURNING_DIAMETER_M: f64 = 1.525;
+}
+
+/// The International Building Code 2018, for the stair figures the ADA leaves to it: ADA
+/// 2010 §504 sets no stair width, landing or flight rise, and §207.1 sends accessible means
+/// of egress to the IBC.
+pub mod ibc2018 {
+    /// §1011.2 Stairway width: at least 44 in = 1118 mm.
+    pub const STAIR_WIDTH_M: f64 = 1.118;
+    /// §1011.2 Exception 1: 36 in = 914 mm for an occupant load under 50.
+    pub const STAIR_WIDTH_SMALL_LOAD_M: f64 = 0.914;
+    /// §1011.6 Stairway landings: at least the stair's width in the direction of travel,
+    /// but not more than 48 in = 1219 mm is required for a straight run.
+    pub const LANDING_LENGTH_MAX_M: f64 = 1.219;
+    /// §1011.8 Vertical rise: a flight rises at most 12 ft = 3658 mm between floors or
+    /// landings.
+    pub const FLIGHT_RISE_M: f64 = 3.658;
+    /// §1011.5.4 Dimensional uniformity: 3/8 in = 9.5 mm between the largest and the
+    /// smallest riser (and tread) of a flight.
+    pub const UNIFORMITY_M: f64 = 0.0095;
 }
 
 /// Japan: the Barrier-Free Act (高齢者、障害者等の移動等の円滑化の促進に関する法律, 2006)
@@ -85,10 +106,20 @@ pub mod japan {
     pub const LANDING_LENGTH_M: f64 = 1.500;
     /// 施行令 第18条第2項第四号イ: 傾斜路の幅は 120 cm 以上 (階段に代わるもの).
     pub const RAMP_WIDTH_M: f64 = 1.200;
-    /// 建築基準法施行令 第23条第1項 表 (四) (other stairs): けあげ 23 cm 以下.
-    pub const RISER_MAX_M: f64 = 0.230;
-    /// 建築基準法施行令 第23条第1項 表 (四): 踏面 15 cm 以上.
-    pub const TREAD_MIN_M: f64 = 0.150;
+    /// 建築基準法施行令 第23条第1項 表 (四) (stairs of no other class): けあげ 22 cm 以下
+    /// (the 23 cm of the same article's ただし書 is for a house's own stair only).
+    pub const RISER_MAX_M: f64 = 0.220;
+    /// 建築基準法施行令 第23条第1項 表 (四): 踏面 21 cm 以上 (15 cm: a house's own stair).
+    pub const TREAD_MIN_M: f64 = 0.210;
+    /// 建築基準法施行令 第23条第1項 表 (四): 階段及びその踊場の幅 75 cm 以上.
+    pub const STAIR_WIDTH_M: f64 = 0.750;
+    /// 建築基準法施行令 第24条第1項: a stair of 表 (四) rising more than 4 m has a 踊場
+    /// within every 4 m of height.
+    pub const FLIGHT_RISE_M: f64 = 4.0;
+    /// 建築基準法施行令 第24条第2項: 直階段の踊場の踏幅は 1.2 m 以上.
+    pub const STAIR_LANDING_LENGTH_M: f64 = 1.200;
+    /// 建築物移動等円滑化誘導基準 第4条第一号 (階段): 幅 140 cm 以上 (guidance: a warning).
+    pub const GUIDANCE_STAIR_WIDTH_M: f64 = 1.400;
     /// 建築物移動等円滑化誘導基準 第4条 (階段): けあげ 16 cm 以下 (guidance: a warning).
     pub const GUIDANCE_RISER_MAX_M: f64 = 0.160;
     /// 建築物移動等円滑化誘導基準 第4条 (階段): 踏面 30 cm 以上 (guidance: a warning).
@@ -102,7 +133,7 @@ pub mod japan {
 /// Riser and tread uniformity within a flight: the ADA §504.2 asks for uniform risers and
 /// treads without a number; the International Building Code (IBC 2018 §1011.5.4) allows
 /// 3/8 in = 9.5 mm between the largest and smallest in a flight. Both rule sets use it.
-pub const UNIFORMITY_M: f64 = 0.0095;
+pub const UNIFORMITY_M: f64 = ibc2018::UNIFORMITY_M;
 
 /// Measurement tolerances: a measured value beyond its limit by less than these is a
 /// Warning ("at the limit"), not a Violation, because the scan cannot tell (voxels of 5 cm,
@@ -115,6 +146,10 @@ pub mod tolerance {
     pub const HEIGHT_M: f64 = 0.003;
     /// Lengths along the floor from region footprints (half a 5 cm voxel).
     pub const LENGTH_M: f64 = 0.025;
+    /// Goings of a model stair, nosing line to nosing line (pointenv's stair tests: within
+    /// 1 cm of the truth). A 0.26 m going must fail ADA's 280 mm, which the footprint
+    /// tolerance above would forgive.
+    pub const GOING_M: f64 = 0.01;
     /// Slopes from plane fits, degrees.
     pub const SLOPE_DEG: f64 = 0.25;
 }
@@ -159,6 +194,19 @@ pub struct Limits {
     pub guidance_tread_min: Option<Limit>,
     /// Largest difference between risers (and between treads) of one flight.
     pub uniformity: Limit,
+    /// Narrowest stair (clear width between its sides).
+    pub stair_width: Limit,
+    /// A wider stair width whose miss is a warning: the IBC's general 44 in (its 36 in is
+    /// for an occupant load under 50, which a scan does not tell), Japan's guidance 140 cm.
+    pub guidance_stair_width: Option<Limit>,
+    /// Largest rise of one flight between floors or landings.
+    pub flight_rise: Limit,
+    /// Shortest landing of a stair in the direction of travel; [`Limits::landing_of_stair`]
+    /// gives the limit for a stair of a given width.
+    pub stair_landing_length: Limit,
+    /// The stair landing limit is the stair's width up to `stair_landing_length` (IBC
+    /// §1011.6), not a fixed length (Japan).
+    pub stair_landing_follows_width: bool,
     /// Diameter of the free turning circle.
     pub turning_diameter: Limit,
 }
@@ -243,6 +291,27 @@ pub const ADA2010: Limits = Limits {
     guidance_riser_max: None,
     guidance_tread_min: None,
     uniformity: IBC_UNIFORMITY,
+    stair_width: Limit {
+        value: ibc2018::STAIR_WIDTH_SMALL_LOAD_M,
+        rule: "ibc2018/1011.2 stair width",
+        source: "IBC 2018 §1011.2 (44 in = 1118 mm; exception 1: 36 in = 914 mm for an occupant load under 50), ADA 2010 §504 has no stair width",
+    },
+    guidance_stair_width: Some(Limit {
+        value: ibc2018::STAIR_WIDTH_M,
+        rule: "ibc2018/1011.2 stair width",
+        source: "IBC 2018 §1011.2 (44 in = 1118 mm; 36 in = 914 mm only for an occupant load under 50: a warning, the load is not known from a scan)",
+    }),
+    flight_rise: Limit {
+        value: ibc2018::FLIGHT_RISE_M,
+        rule: "ibc2018/1011.8 flight rise",
+        source: "IBC 2018 §1011.8 (12 ft = 3658 mm of rise between floors or landings)",
+    },
+    stair_landing_length: Limit {
+        value: ibc2018::LANDING_LENGTH_MAX_M,
+        rule: "ibc2018/1011.6 stair landing length",
+        source: "IBC 2018 §1011.6 (landing depth at least the stair width, 48 in = 1219 mm enough for a straight run)",
+    },
+    stair_landing_follows_width: true,
     turning_diameter: Limit {
         value: ada2010::TURNING_DIAMETER_M,
         rule: "ada2010/304.3.1 turning space",
@@ -303,12 +372,12 @@ pub const JAPAN: Limits = Limits {
     riser_max: Limit {
         value: japan::RISER_MAX_M,
         rule: "japan/bsl23 riser height",
-        source: "建築基準法施行令 第23条第1項 表(四) (けあげ 23 cm 以下)",
+        source: "建築基準法施行令 第23条第1項 表(四) (けあげ 22 cm 以下)",
     },
     tread_min: Limit {
         value: japan::TREAD_MIN_M,
         rule: "japan/bsl23 tread depth",
-        source: "建築基準法施行令 第23条第1項 表(四) (踏面 15 cm 以上)",
+        source: "建築基準法施行令 第23条第1項 表(四) (踏面 21 cm 以上)",
     },
     guidance_riser_max: Some(Limit {
         value: japan::GUIDANCE_RISER_MAX_M,
@@ -321,6 +390,27 @@ pub const JAPAN: Limits = Limits {
         source: "建築物移動等円滑化誘導基準 第4条 (踏面 30 cm 以上)",
     }),
     uniformity: IBC_UNIFORMITY,
+    stair_width: Limit {
+        value: japan::STAIR_WIDTH_M,
+        rule: "japan/bsl23 stair width",
+        source: "建築基準法施行令 第23条第1項 表(四) (階段の幅 75 cm 以上)",
+    },
+    guidance_stair_width: Some(Limit {
+        value: japan::GUIDANCE_STAIR_WIDTH_M,
+        rule: "japan/guidance-4 stair width",
+        source: "建築物移動等円滑化誘導基準 第4条第一号 (幅 140 cm 以上)",
+    }),
+    flight_rise: Limit {
+        value: japan::FLIGHT_RISE_M,
+        rule: "japan/bsl24 flight rise",
+        source: "建築基準法施行令 第24条第1項 (高さ 4 m 以内ごとに踊場)",
+    },
+    stair_landing_length: Limit {
+        value: japan::STAIR_LANDING_LENGTH_M,
+        rule: "japan/bsl24 stair landing length",
+        source: "建築基準法施行令 第24条第2項 (直階段の踊場の踏幅 1.2 m 以上)",
+    },
+    stair_landing_follows_width: false,
     turning_diameter: Limit {
         value: japan::TURNING_DIAMETER_M,
         rule: "japan/18-2-3 turning space",
@@ -336,6 +426,18 @@ pub enum RuleSet {
     Ada2010,
     /// The Japanese barrier-free building standard (バリアフリー法 建築物移動等円滑化基準).
     Japan,
+}
+
+impl Limits {
+    /// The landing length asked of a stair `width_m` wide: IBC §1011.6, the stair's width
+    /// but at most 1219 mm; Japan 第24条第2項, 1.2 m whatever the width.
+    pub fn landing_of_stair(&self, width_m: f64) -> f64 {
+        if self.stair_landing_follows_width && width_m.is_finite() && width_m > 0.0 {
+            width_m.min(self.stair_landing_length.value)
+        } else {
+            self.stair_landing_length.value
+        }
+    }
 }
 
 impl RuleSet {

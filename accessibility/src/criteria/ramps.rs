@@ -231,12 +231,12 @@ pub fn trimmed_slopes_deg(model: &pointenv::EnvironmentModel, region: u32) -> Op
     Some((b.abs().atan().to_degrees(), c.abs().atan().to_degrees()))
 }
 
-/// Sloped stretches of the route on regions no model ramp owns: consecutive route nodes on
+/// Sloped stretches of the audited way (the route, or the way it was refused on) on regions no model ramp owns: consecutive route nodes on
 /// regions steeper than 1:20 (ADA §402.2: steeper walking surfaces are ramps), one run
 /// per region; slope from the region's plane, rise from the level surfaces before and
 /// after the stretch.
 fn route_runs(ctx: &Context) -> Vec<(Run, Option<f64>)> {
-    let nodes: Vec<_> = ctx.route_nodes().collect();
+    let nodes: Vec<_> = ctx.audited_nodes().collect();
     let ramp_deg = slope_deg(ada2010::RUNNING_SLOPE) + tolerance::SLOPE_DEG;
     let owned = |r: u32| ctx.model.ramps().iter().any(|m| m.runs.iter().any(|x| x.region == r));
     let sloped = |r: u32| ctx.model.region(r).is_some_and(|g| g.slope_deg > ramp_deg) && !owned(r);
@@ -278,7 +278,8 @@ fn route_runs(ctx: &Context) -> Vec<(Run, Option<f64>)> {
     out
 }
 
-/// The ramps the route uses (or, with `all`, every ramp of the model): each run's slope
+/// The ramps the [audited way](Context::audited_way) uses, whether the walk arrives, stops
+/// or the route is refused (or, with `all`, every ramp of the model): each run's slope
 /// (1:12; Japan 1:8 up to 16 cm of rise), rise per run, width and cross slope, and each
 /// landing's length. Sloped parts of the route that the model does not name as a ramp are
 /// judged as ramp runs from the route graph and the regions.
@@ -294,8 +295,13 @@ impl Criterion for Ramps {
     }
 
     fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
+        let used: Vec<u32> = ctx.audited_nodes().map(|n| n.region).collect();
         for ramp in ctx.model.ramps() {
-            if self.all || ramp.runs.iter().any(|r| ctx.route_uses_region(r.region)) {
+            let on_way = ramp
+                .runs
+                .iter()
+                .any(|r| used.contains(&r.region) || r.regions.iter().any(|x| used.contains(x)));
+            if self.all || on_way {
                 judge_model_ramp(ctx, ramp, out);
             }
         }

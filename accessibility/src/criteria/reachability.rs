@@ -1,7 +1,9 @@
 //! Is the goal reached, and if not, where and why.
 
 use glam::DVec3;
+use pointenv::{EnvironmentModel, WalkSurface};
 
+use super::refusal::blockers;
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{Finding, Severity};
@@ -11,27 +13,35 @@ use crate::finding::{Finding, Severity};
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Reachability;
 
-/// The position and a description of a walk's stop reason. Read through serde so that
-/// stop reasons gait adds later (a step too high) are described without a change here.
-pub fn describe_stop(
-    stop: &gait::StopReason,
-    stairs: &[pointenv::Stair],
-) -> (Option<DVec3>, String) {
+/// A walk's stop reason in words, where it is and the stair or ramp element there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StopDescription {
+    /// Where (the riser's edge, or the pelvis), when the stop reason says.
+    pub at: Option<DVec3>,
+    /// The stair or ramp element there: `"stair 0 riser 5"`, `"stair 0 tread 3"`,
+    /// `"stair 0 top landing"`, `"ramp 1 run 0"`, `"ramp 1 landing 1"`.
+    pub element: Option<String>,
+    /// One line for people.
+    pub message: String,
+}
+
+/// Describes a walk's stop reason: where, on which stair riser, tread, landing or ramp run,
+/// and why. Read through serde so that stop reasons gait adds later are described without
+/// a change here.
+pub fn describe_stop(stop: &gait::StopReason, model: &EnvironmentModel) -> StopDescription {
     if let gait::StopReason::StepTooHigh { step, riser_m, at, limit_m } = *stop {
-        let which =
-            riser_of(stairs, at).map(|(s, k)| format!("stair {s} riser {k}: ")).unwrap_or_default();
-        return (
-            Some(at),
-            format!(
-                "the walk stopped before step {step} at ({:.2}, {:.2}, {:.2}): {which}a riser of \
-                 {:.0} mm is above the profile's {:.0} mm",
-                at.x,
-                at.y,
-                at.z,
-                riser_m.abs() * 1000.0,
-                limit_m * 1000.0
-            ),
+        let element = element_at(model, at);
+        let which = element.as_ref().map(|e| format!("{e}: ")).unwrap_or_default();
+        let message = format!(
+            "the walk stopped before step {step} at ({:.2}, {:.2}, {:.2}): {which}a riser of \
+             {:.0} mm is above the profile's {:.0} mm",
+            at.x,
+            at.y,
+            at.z,
+            riser_m.abs() * 1000.0,
+            limit_m * 1000.0
         );
+        return StopDescription { at: Some(at), element, message };
     }
     let value = serde_json::to_value(stop).unwrap_or_default();
     let kind = value.get("kind").and_then(|k| k.as_str()).unwrap_or("stopped").replace('_', " ");
@@ -40,10 +50,50 @@ pub fn describe_stop(
         (xs.len() == 3).then(|| DVec3::new(xs[0], xs[1], xs[2]))
     });
     let step = value.get("step").and_then(|s| s.as_u64());
+    let element = position.and_then(|p| element_at(model, p));
     let at =
         position.map(|p| format!(" at ({:.2}, {:.2}, {:.2})", p.x, p.y, p.z)).unwrap_or_default();
+    let on = element.as_ref().map(|e| format!(" on {e}")).unwrap_or_default();
     let step = step.map(|s| format!(" before step {s}")).unwrap_or_default();
-    (position, format!("the walk stopped{step}{at}: {kind}"))
+    StopDescription {
+        at: position,
+        element,
+        message: format!("the walk stopped{step}{at}{on}: {kind}"),
+    }
+}
+
+/// The stair or ramp element at `at`: a riser whose nosing passes within 0.3 m on the plan
+/// (see [`riser_of`]), else the tread, landing or ramp run of the surface under it.
+fn element_at(model: &EnvironmentModel, at: DVec3) -> Option<String> {
+    if let Some((s, k)) = riser_of(model.stairs(), at) {
+        return Some(format!("stair {s} riser {k}"));
+    }
+    // The highest surface under the point, a voxel of slack for a foot's edge on it.
+    let region = model.support_below(at, model.voxel_size())?.region;
+    for s in model.stairs() {
+        if let Some(k) = s.treads.iter().position(|&t| t == region) {
+            return Some(format!("stair {} tread {k}", s.id));
+        }
+    }
+    for s in model.stairs() {
+        if region == s.top {
+            return Some(format!("stair {} top landing", s.id));
+        }
+        if region == s.bottom {
+            return Some(format!("stair {} bottom landing", s.id));
+        }
+    }
+    for r in model.ramps() {
+        if let Some(k) =
+            r.runs.iter().position(|x| x.region == region || x.regions.contains(&region))
+        {
+            return Some(format!("ramp {} run {k}", r.id));
+        }
+        if let Some(k) = r.landings.iter().position(|l| l.region == region) {
+            return Some(format!("ramp {} landing {k}", r.id));
+        }
+    }
+    None
 }
 
 /// The stair and riser (both counted from 0) whose nosing passes nearest `at` on the plan,
@@ -74,30 +124,35 @@ impl Criterion for Reachability {
     fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
         let rule = "route/reachable";
         if let Some(reason) = ctx.route_error {
+            // Located at what refuses the profile on its refused way, when that is a stair,
+            // step or slope; else at the start.
+            let first = blockers(ctx).into_iter().next();
             let mut f = Finding::info(
                 rule,
                 "route graph search (routegraph) for the profile's body and steps",
                 0.0,
                 "bool",
-                ctx.from,
+                first.as_ref().map_or(ctx.from, |b| b.at),
                 format!("not reachable for {}: {reason}", ctx.profile.name),
             );
             f.severity = Severity::Violation;
             f.limit = Some(1.0);
-            if let Some(stair) = stair_named_in(reason) {
-                f.element = Some(stair);
-            }
+            f.element = first.map(|b| b.element).or_else(|| stair_named_in(reason));
             out.push(f);
             return;
         }
         let Some(plan) = ctx.plan else { return };
         match ctx.walk {
             Some(walk) if !walk.reached => {
-                let (at, why) = match &walk.stop {
-                    Some(stop) => describe_stop(stop, ctx.model.stairs()),
-                    None => (None, "the walk stopped short".to_string()),
+                let stop = match &walk.stop {
+                    Some(stop) => describe_stop(stop, ctx.model),
+                    None => StopDescription {
+                        at: None,
+                        element: None,
+                        message: "the walk stopped short".to_string(),
+                    },
                 };
-                let at = at.unwrap_or(plan.route.goal);
+                let (at, why) = (stop.at.unwrap_or(plan.route.goal), stop.message);
                 let mut f = Finding::info(
                     "walk/reached",
                     "digital human walk (gait, SPEC B1–B5)",
@@ -108,6 +163,7 @@ impl Criterion for Reachability {
                 );
                 f.severity = Severity::Violation;
                 f.limit = Some(1.0);
+                f.element = stop.element;
                 out.push(f);
             }
             _ => {

@@ -1,4 +1,5 @@
-//! Stair risers and treads: heights, depths, uniformity.
+//! Stairs: riser heights, tread depths and their uniformity, and for the model's stairs
+//! the clear width, the rise of the flight and the landings at its ends.
 
 use glam::{DVec2, DVec3};
 use pointenv::Stair;
@@ -58,20 +59,38 @@ fn flight_of_stair(s: &Stair, ctx: &Context) -> Flight {
     Flight { stair: Some(s.id), risers, goings, edges: Vec::new() }
 }
 
-/// True when the step edge with regions `r` is a riser of stair `s`.
-fn is_riser_of(s: &Stair, r: [u32; 2]) -> bool {
-    let on = |x: u32| x == s.bottom || x == s.top || s.treads.contains(&x);
-    on(r[0]) && on(r[1])
+/// Where region `r` is in stair `s`'s sequence of surfaces: 0 its bottom, `k` its tread
+/// `k - 1`, `risers()` its top.
+fn level_of(s: &Stair, r: u32) -> Option<usize> {
+    if r == s.bottom {
+        return Some(0);
+    }
+    if r == s.top {
+        return Some(s.treads.len() + 1);
+    }
+    s.treads.iter().position(|&t| t == r).map(|k| k + 1)
 }
 
-/// The flights the route uses: the model's stairs whose risers the route crosses, and,
-/// for step edges no model stair owns, chains of at least two steps (risers from the
-/// regions' heights, goings from the tread regions' extent along the flight).
+/// The riser (counted from 0 at the bottom) of stair `s` that a step edge between regions
+/// `r` climbs: the lower of the two surfaces' levels. `None` when either surface is not
+/// the stair's.
+pub fn riser_index(s: &Stair, r: [u32; 2]) -> Option<usize> {
+    let (a, b) = (level_of(s, r[0])?, level_of(s, r[1])?);
+    (a != b).then_some(a.min(b))
+}
+
+/// True when the step edge with regions `r` is a riser of stair `s`.
+fn is_riser_of(s: &Stair, r: [u32; 2]) -> bool {
+    riser_index(s, r).is_some()
+}
+
+/// The flights of the [audited way](Context::audited_way) (the route, or the way the
+/// profile was refused on): the model's stairs whose risers it crosses, and, for step edges
+/// no model stair owns, chains of at least two steps (risers from the regions' heights,
+/// goings from the tread regions' extent along the flight).
 pub fn route_flights(ctx: &Context) -> Vec<Flight> {
-    let edges: Vec<(u32, &routegraph::Edge)> = ctx
-        .plan
-        .map(|p| p.route.edges.iter().filter_map(|&e| ctx.graph.edge(e).map(|x| (e, x))).collect())
-        .unwrap_or_default();
+    let edges: Vec<(u32, &routegraph::Edge)> =
+        ctx.audited_edges().into_iter().map(|(id, e, _)| (id, e)).collect();
     let mut flights: Vec<Flight> = Vec::new();
     let mut loose: Vec<(u32, &routegraph::Edge)> = Vec::new();
     for &(id, e) in edges.iter().filter(|(_, e)| e.is_step()) {
@@ -159,6 +178,18 @@ pub struct Stairs {
     pub all: bool,
 }
 
+/// The measurement tolerance of a figure of `flight`: risers from heights; treads from the
+/// model's nosing lines for a model stair, from region footprints for loose steps.
+fn tread_tolerance(what: &str, flight: &str) -> f64 {
+    if what.starts_with("riser") {
+        tolerance::HEIGHT_M
+    } else if flight.starts_with("stair") {
+        tolerance::GOING_M
+    } else {
+        tolerance::LENGTH_M
+    }
+}
+
 fn worst(values: &[(f64, DVec3)], larger: bool) -> Option<(usize, f64, DVec3)> {
     values
         .iter()
@@ -179,7 +210,7 @@ fn check(
     guidance: bool,
 ) {
     let Some((i, v, at)) = worst(values, bound == Bound::AtMost) else { return };
-    let tol = if what == "riser" { tolerance::HEIGHT_M } else { tolerance::LENGTH_M };
+    let tol = tread_tolerance(what, flight);
     if let Some(mut sev) = judge(v, limit.value, bound, tol) {
         if guidance {
             sev = Severity::Warning;
@@ -226,7 +257,7 @@ pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
             "m",
             at,
             format!(
-                "{name}: {} risers {:.0}–{:.0} mm, goings {}",
+                "{name}: {} risers {:.0}–{:.0} mm, goings {}{}",
                 f.risers.len(),
                 rlo * 1000.0,
                 rhi * 1000.0,
@@ -234,7 +265,11 @@ pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
                     format!("{:.0}–{:.0} mm", glo * 1000.0, ghi * 1000.0)
                 } else {
                     "unknown".into()
-                }
+                },
+                f.stair
+                    .and_then(|id| ctx.model.stairs().iter().find(|s| s.id == id))
+                    .map(|s| format!(", {:.0} mm wide", s.width_m * 1000.0))
+                    .unwrap_or_default()
             ),
         )
         .with_element(name.clone()),
@@ -250,10 +285,8 @@ pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
     if let Some(l) = &lim.guidance_tread_min {
         check(out, l, Bound::AtLeast, &f.goings, "tread", &name, true);
     }
-    for (what, v, lo, hi, tol) in [
-        ("risers", &f.risers, rlo, rhi, tolerance::HEIGHT_M),
-        ("treads", &f.goings, glo, ghi, tolerance::LENGTH_M),
-    ] {
+    for (what, v, lo, hi) in [("risers", &f.risers, rlo, rhi), ("treads", &f.goings, glo, ghi)] {
+        let tol = tread_tolerance(what, &name);
         if v.len() < 2 {
             continue;
         }
@@ -276,6 +309,87 @@ pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
     }
 }
 
+/// Judges a model stair's clear width (against the rule set's minimum and, as a warning,
+/// its guidance width), its rise as one flight, and the landings at its two ends.
+fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
+    let lim = ctx.limits();
+    let name = format!("stair {}", s.id);
+    let middle = |k: usize| s.nosings.get(k).map(|n| (n.a + n.b) * 0.5);
+    let at = middle(s.nosings.len() / 2).unwrap_or(DVec3::ZERO);
+    if s.width_m.is_finite() && s.width_m > 0.0 {
+        for (limit, guidance) in
+            [(Some(&lim.stair_width), false), (lim.guidance_stair_width.as_ref(), true)]
+        {
+            let Some(l) = limit else { continue };
+            if let Some(sev) = judge(s.width_m, l.value, Bound::AtLeast, tolerance::WIDTH_M) {
+                let sev = if guidance { Severity::Warning } else { sev };
+                out.push(
+                    Finding::against(
+                        l,
+                        sev,
+                        s.width_m,
+                        l.value,
+                        "m",
+                        at,
+                        format!(
+                            "{name}: {:.0} mm wide, below the {:.0} mm{}",
+                            s.width_m * 1000.0,
+                            l.value * 1000.0,
+                            if guidance { " guidance" } else { " minimum" }
+                        ),
+                    )
+                    .with_element(format!("{name} width")),
+                );
+                break;
+            }
+        }
+    }
+    let rise = s.rise_m();
+    let l = &lim.flight_rise;
+    if let Some(sev) = judge(rise, l.value, Bound::AtMost, tolerance::HEIGHT_M) {
+        out.push(
+            Finding::against(
+                l,
+                sev,
+                rise,
+                l.value,
+                "m",
+                at,
+                format!(
+                    "{name} rises {:.0} mm in one flight, above the {:.0} mm between landings",
+                    rise * 1000.0,
+                    l.value * 1000.0
+                ),
+            )
+            .with_element(name.clone()),
+        );
+    }
+    let need = lim.landing_of_stair(s.width_m);
+    let l = &lim.stair_landing_length;
+    for landing in super::stair_landings::landings(ctx.model, s) {
+        if let Some(sev) = judge(landing.length_m, need, Bound::AtLeast, tolerance::LENGTH_M) {
+            out.push(
+                Finding::against(
+                    l,
+                    sev,
+                    landing.length_m,
+                    need,
+                    "m",
+                    landing.at,
+                    format!(
+                        "{name} {} landing: {:.0} mm long in the direction of travel, below \
+                         {:.0} mm",
+                        landing.end,
+                        landing.length_m * 1000.0,
+                        need * 1000.0
+                    ),
+                )
+                .with_element(format!("{name} {} landing", landing.end)),
+            );
+        }
+    }
+}
+
 impl Criterion for Stairs {
     fn name(&self) -> &'static str {
         "stairs"
@@ -292,6 +406,9 @@ impl Criterion for Stairs {
         }
         for f in &flights {
             judge_flight(ctx, f, out);
+            if let Some(s) = f.stair.and_then(|id| ctx.model.stairs().iter().find(|s| s.id == id)) {
+                judge_stair_geometry(ctx, s, out);
+            }
         }
     }
 }
