@@ -110,6 +110,63 @@ fn whole_building_mode_gives_a_row_per_place_and_profile() {
     let rows = v["rows"].as_array().expect("rows");
     assert!(rows.len() > 10, "{} rows", rows.len());
     assert!(rows.iter().all(|r| r["profile"] == "wheelchair"));
+    // Every stair and ramp of the model, judged once whatever the trips do.
+    assert!(v["audit"].is_array() && v["audit_violations"].is_u64(), "{}", v["audit"]);
     assert!(report.join("building.txt").is_file() && report.join("building.json").is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A stair of 0.26 m goings (ADA §504.2 asks 11 in = 280 mm) and risers of about 0.19 m
+/// (above 7 in = 180 mm), the only way up: `scanwalk evaluate` of its cloud reports both
+/// faults within 1 cm of the truth for a walker, whatever the walk does, and refuses the
+/// wheelchair with the stair and its first riser named, still reporting the stair's faults.
+#[test]
+fn evaluate_audits_the_stair_for_a_walker_and_a_refused_wheelchair() {
+    use scanwalk::pointenv::synth::{OfficeSpec, ScanOptions, SyntheticBuilding};
+    let dir = temp_dir("stair-audit");
+    let cloud = dir.join("office.ply");
+    let spec = OfficeSpec {
+        stair_going_m: 0.26,
+        stair_riser_m: 0.19,
+        long_ramp: false,
+        ..OfficeSpec::default()
+    };
+    let building = SyntheticBuilding::office(spec).expect("office");
+    let scan = ScanOptions { target_points: 1_000_000, seed: 3, ..ScanOptions::default() };
+    let points = building.scan(&scan).expect("scan");
+    scanwalk::pointenv::io::write_cloud(&cloud, &points, &Default::default()).expect("write");
+    let truth = serde_json::to_string(building.truth()).expect("truth");
+    std::fs::write(scanwalk::scenario::truth_path(&cloud), truth).expect("write truth");
+    let riser = building.truth().stair.riser_heights.iter().copied().fold(0.0, f64::max);
+    let going = building.truth().stair.going;
+    let path = cloud.to_str().expect("path");
+    let args = ["evaluate", path, "--from", "stair_bottom", "--to", "stair_top", "--json"];
+    let (code, out, err) = scanwalk(&[&args[..], &["--profile", "all"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let all: Value = serde_json::from_str(&out).expect("JSON");
+    let all = all.as_array().expect("one evaluation a profile");
+    let violation = |e: &Value, rule: &str| -> Vec<f64> {
+        e["findings"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|f| f["rule"] == rule && f["severity"] == "violation")
+            .filter_map(|f| f["measured"].as_f64())
+            .collect()
+    };
+    for e in all {
+        let who = e["profile"].as_str().unwrap_or("?");
+        let treads = violation(e, "ada2010/504.2 tread depth");
+        assert!(treads.iter().any(|t| (t - going).abs() <= 0.01), "{who}: treads {treads:?}");
+        let risers = violation(e, "ada2010/504.2 riser height");
+        assert!(risers.iter().any(|r| (r - riser).abs() <= 0.01), "{who}: risers {risers:?}");
+    }
+    let chair = all.iter().find(|e| e["profile"] == "wheelchair").expect("wheelchair");
+    assert_eq!(chair["reachable"], false);
+    let reason = chair["reason"].as_str().unwrap_or_default();
+    assert!(reason.contains("stair 0, whose riser 0"), "{reason}");
+    let blocking = &chair["findings"][0];
+    assert_eq!(blocking["rule"], "route/reachable", "{blocking}");
+    assert_eq!(blocking["element"], "stair 0 riser 0", "{blocking}");
     let _ = std::fs::remove_dir_all(&dir);
 }
