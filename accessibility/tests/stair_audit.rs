@@ -218,3 +218,27 @@ fn building_mode_judges_every_stair_and_ramp_of_the_model() {
     let row = t.row("corridor_g → room_s1", "adult").expect("row");
     assert!(row.reachable, "{row:#?}");
 }
+
+/// The 1:8 ramp to the platform is too steep for the wheelchair (1:10): the refusal names
+/// the ramp and its run, and the ramp's own slope violation is still reported. (With its
+/// limits lifted the wheelchair's way also steps onto the ramp's open side, 0.2 m up, and
+/// that step is named first: it comes first on the way.)
+#[test]
+fn a_wheelchair_refused_by_the_steep_ramp_still_gets_the_ramp_judged() {
+    let o = shallow();
+    let ramp = o.truth.ramp("steep_ramp").expect("steep ramp");
+    let e = run(o, Profile::wheelchair(), RuleSet::Ada2010, "corridor_g", "platform");
+    assert!(!e.reachable);
+    let blocking = e.first_violation().expect("a blocking finding");
+    assert_eq!(blocking.rule, "route/reachable");
+    let reason = e.reason.as_deref().unwrap_or_default();
+    assert!(reason.contains("ramp 0, whose run 0"), "{reason}");
+    let v: Vec<_> = of(&e, "ada2010/405.2 ramp running slope", Severity::Violation).collect();
+    assert_eq!(v.len(), 1, "{:#?}", e.findings);
+    assert!(
+        (v[0].measured - ramp.slope_deg).abs() <= 0.5,
+        "{} vs {}",
+        v[0].measured,
+        ramp.slope_deg
+    );
+}

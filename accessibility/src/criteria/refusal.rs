@@ -4,6 +4,7 @@
 use glam::DVec3;
 use routegraph::{Edge, RouteCost};
 
+use super::ramps::trimmed_slopes_deg;
 use super::stairs::riser_index;
 use crate::context::Context;
 
@@ -134,7 +135,13 @@ pub fn blockers(ctx: &Context) -> Vec<Blocker> {
                     .iter()
                     .find(|x| x.id == ramp)
                     .and_then(|x| x.runs.get(run))
-                    .map_or(0.0, |x| x.slope_deg.to_radians().tan());
+                    .map_or(0.0, |x| {
+                        // As the ramp criterion measures it (ends and sides trimmed).
+                        trimmed_slopes_deg(ctx.model, x.region)
+                            .map_or(x.slope_deg, |s| s.0)
+                            .to_radians()
+                            .tan()
+                    });
                 let description = format!(
                     "{owner}, whose run {run} at ({:.2}, {:.2}, {:.2}) is {}, steeper than the \
                      profile's {}",
