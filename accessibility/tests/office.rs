@@ -136,7 +136,7 @@ fn the_wheelchair_takes_the_1_12_ramp_without_a_ramp_violation() {
     }
     // Landings are 1525 mm, the ADA minimum itself: pointenv's landing lengths must come
     // within 10 cm (they decide violation or not at the limit).
-    let truth = o.truth.spec.ramp_landing_m;
+    let truth = o.truth.spec.office().expect("an office").ramp_landing_m;
     for f in e.findings.iter().filter(|f| f.rule == "ada2010/405.7.3 landing length") {
         assert!((f.measured - truth).abs() <= 0.1, "{f:#?}");
     }

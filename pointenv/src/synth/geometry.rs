@@ -1,12 +1,14 @@
 //! Solid primitives of a synthetic building and ray casting against them.
 //!
 //! Every solid is an axis-aligned box, optionally cut by a sloped top plane and/or a
-//! sloped bottom plane (`z = c + gx·x + gy·y`). Boxes model slabs, walls, treads,
-//! landings, furniture and rails; a box with a sloped top models a ramp run or a parapet
-//! that follows a stair's pitch line. All solids are convex, so a ray enters each at most
-//! once.
+//! sloped bottom plane (`z = c + gx·x + gy·y`), and optionally by the vertical sides of a
+//! convex polygon footprint (a *prism*, [`Solid::prism`]). Boxes model slabs, walls,
+//! treads, landings, furniture and rails; a box with a sloped top models a ramp run or a
+//! parapet that follows a stair's pitch line; a prism models a tapered winder tread, or
+//! a wall or tread turned away from the axes. All solids are convex, so a ray enters each
+//! at most once.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
 /// What a solid is, which decides whether its top is a walk surface.
@@ -90,7 +92,8 @@ impl Plane {
     }
 }
 
-/// One convex solid: the box `min ≤ p ≤ max`, below `top` and above `bottom` when given.
+/// One convex solid: the box `min ≤ p ≤ max`, below `top` and above `bottom` when given,
+/// and inside the convex polygon `footprint` on the plan when it is not empty.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Solid {
     /// What the solid is.
@@ -105,6 +108,10 @@ pub struct Solid {
     /// Sloped lower bound: points satisfy `z ≥ bottom.z_at(x, y)`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bottom: Option<Plane>,
+    /// Convex footprint `[x, y]` (m), counter-clockwise, within the box's `min`–`max` on
+    /// the plan; empty for a plain box (the footprint is then the box's rectangle).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub footprint: Vec<[f64; 2]>,
 }
 
 /// A ray with a unit direction and its precomputed reciprocal.
@@ -144,23 +151,98 @@ pub struct Hit {
 }
 
 const PARALLEL_EPS: f64 = 1e-12;
+/// Corners of a prism closer than this (m) are one; also the tolerance of its convexity
+/// and containment tests (far below the scanner's millimetre noise).
+const PRISM_EPS: f64 = 1e-9;
 
 impl Solid {
     /// An axis-aligned box (corners are sorted, so their order does not matter).
     pub fn cuboid(kind: SolidKind, a: DVec3, b: DVec3) -> Self {
-        Self { kind, min: a.min(b), max: a.max(b), top: None, bottom: None }
+        Self { kind, min: a.min(b), max: a.max(b), top: None, bottom: None, footprint: Vec::new() }
     }
 
     /// A box cut by the sloped top `top`. `max.z` should be the top plane's highest value
     /// over the footprint (it bounds the solid).
     pub fn wedge(kind: SolidKind, a: DVec3, b: DVec3, top: Plane) -> Self {
-        Self { kind, min: a.min(b), max: a.max(b), top: Some(top), bottom: None }
+        Self {
+            kind,
+            min: a.min(b),
+            max: a.max(b),
+            top: Some(top),
+            bottom: None,
+            footprint: Vec::new(),
+        }
+    }
+
+    /// The convex polygon `footprint` (m, either orientation) extruded from `z0` to `z1`.
+    ///
+    /// `None` when the polygon is not convex, has fewer than three distinct corners, no
+    /// area, or a non-finite coordinate, or when `z0`, `z1` do not span a positive height.
+    pub fn prism(kind: SolidKind, footprint: &[DVec2], z0: f64, z1: f64) -> Option<Self> {
+        let mut pts: Vec<DVec2> = Vec::with_capacity(footprint.len());
+        for &p in footprint {
+            if !p.is_finite() {
+                return None;
+            }
+            if pts.last().is_none_or(|q: &DVec2| q.distance(p) > PRISM_EPS) {
+                pts.push(p);
+            }
+        }
+        while pts.len() > 1 && pts[0].distance(pts[pts.len() - 1]) <= PRISM_EPS {
+            pts.pop();
+        }
+        let n = pts.len();
+        if n < 3 || !(z0.is_finite() && z1.is_finite() && z1 - z0 > PRISM_EPS) {
+            return None;
+        }
+        let area2: f64 = (0..n).map(|i| pts[i].perp_dot(pts[(i + 1) % n])).sum();
+        if area2.abs() <= PRISM_EPS * PRISM_EPS {
+            return None;
+        }
+        if area2 < 0.0 {
+            pts.reverse();
+        }
+        // Convex: every corner turns left (collinear corners are allowed).
+        let convex = (0..n).all(|i| {
+            let (a, b, c) = (pts[i], pts[(i + 1) % n], pts[(i + 2) % n]);
+            (b - a).perp_dot(c - b) >= -PRISM_EPS * (b - a).length() * (c - b).length()
+        });
+        if !convex {
+            return None;
+        }
+        let lo = pts.iter().fold(DVec2::INFINITY, |m, p| m.min(*p));
+        let hi = pts.iter().fold(DVec2::NEG_INFINITY, |m, p| m.max(*p));
+        Some(Self {
+            kind,
+            min: lo.extend(z0),
+            max: hi.extend(z1),
+            top: None,
+            bottom: None,
+            footprint: pts.iter().map(|p| p.to_array()).collect(),
+        })
+    }
+
+    /// The footprint's sides as half-planes `n·p ≤ k` on the plan (`n` outward, not
+    /// normalised); none for a plain box.
+    fn sides(&self) -> impl Iterator<Item = (DVec2, f64)> + '_ {
+        let n = self.footprint.len();
+        (0..n).map(move |i| {
+            let a = DVec2::from(self.footprint[i]);
+            let b = DVec2::from(self.footprint[(i + 1) % n]);
+            // Counter-clockwise: the inside is on the left, so outward is the right.
+            let out = DVec2::new(b.y - a.y, a.x - b.x);
+            (out, out.dot(a))
+        })
     }
 
     /// True when the vertical line at `(x, y)` crosses the footprint (inclusive).
     #[inline]
     pub fn contains_xy(&self, x: f64, y: f64) -> bool {
-        x >= self.min.x && x <= self.max.x && y >= self.min.y && y <= self.max.y
+        x >= self.min.x
+            && x <= self.max.x
+            && y >= self.min.y
+            && y <= self.max.y
+            && self.sides().all(|(n, k)| n.dot(DVec2::new(x, y)) <= k + PRISM_EPS * n.length())
     }
 
     /// Height of the solid's top at `(x, y)` (m); meaningful inside the footprint.
@@ -185,6 +267,7 @@ impl Solid {
             && p.cmple(self.max).all()
             && self.top.is_none_or(|pl| p.z <= pl.z_at(p.x, p.y))
             && self.bottom.is_none_or(|pl| p.z >= pl.z_at(p.x, p.y))
+            && self.sides().all(|(n, k)| n.dot(p.truncate()) <= k + PRISM_EPS * n.length())
     }
 
     /// Where `ray` enters this solid with `t_min ≤ t < t_max`, as `(t, outward normal)`.
@@ -229,7 +312,9 @@ impl Solid {
         // Half-spaces n·p ≤ k for the sloped faces.
         let planes =
             [self.top.map(|p| (p.up_normal(), p.c)), self.bottom.map(|p| (-p.up_normal(), -p.c))];
-        for (n, k) in planes.into_iter().flatten() {
+        // ... and the footprint's vertical sides.
+        let sides = self.sides().map(|(n, k)| (n.extend(0.0), k));
+        for (n, k) in planes.into_iter().flatten().chain(sides) {
             let denom = n.dot(ray.dir);
             let num = k - n.dot(ray.origin);
             if denom.abs() < PARALLEL_EPS {
@@ -261,7 +346,7 @@ impl Solid {
     /// Distance from `p` to the solid's boundary (m).
     ///
     /// Exact for points inside any solid and for points outside a plain box; for points
-    /// outside a sloped solid it is a lower bound (the largest distance to one of its
+    /// outside a sloped solid or a prism it is a lower bound (the largest distance to one of its
     /// bounding planes), which is exact in front of a face and at most √3 too small near
     /// an edge or corner.
     pub fn boundary_distance(&self, p: DVec3) -> f64 {
@@ -284,12 +369,13 @@ impl Solid {
             let n = pl.up_normal();
             out[7] = (pl.c - n.dot(p)) / n.length();
         }
-        let worst = out.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let sides = self.sides().map(|(n, k)| (n.dot(p.truncate()) - k) / n.length());
+        let worst = out.iter().copied().chain(sides).fold(f64::NEG_INFINITY, f64::max);
         if worst <= 0.0 {
             // Inside: the nearest face.
             return -worst;
         }
-        if self.top.is_none() && self.bottom.is_none() {
+        if self.top.is_none() && self.bottom.is_none() && self.footprint.is_empty() {
             let d = (self.min - p).max(p - self.max).max(DVec3::ZERO);
             return d.length();
         }
@@ -390,6 +476,7 @@ mod tests {
             max: DVec3::new(2.0, 1.0, 3.0),
             top: None,
             bottom: Some(b),
+            footprint: Vec::new(),
         };
         let r = Ray::new(DVec3::new(1.0, 0.5, -1.0), DVec3::Z);
         let (t, n) = s.ray_entry(&r, 0.0, f64::INFINITY).expect("hit");
@@ -422,6 +509,91 @@ mod tests {
         // 0.1 above the 45° slope, measured perpendicular to it.
         let d = w.boundary_distance(DVec3::new(0.5, 0.5, 0.6));
         assert_relative_eq!(d, 0.1 / 2f64.sqrt(), epsilon = 1e-12);
+    }
+
+    /// A triangle (a winder tread's shape) with corners (0, 0), (2, 0), (0, 2), 0.5 m high.
+    fn triangle() -> Solid {
+        let pts = [DVec2::new(0.0, 0.0), DVec2::new(0.0, 2.0), DVec2::new(2.0, 0.0)];
+        Solid::prism(SolidKind::Stair, &pts, 0.0, 0.5).expect("convex")
+    }
+
+    #[test]
+    fn prism_is_counter_clockwise_with_its_bounding_box() {
+        let s = triangle();
+        assert_eq!(s.footprint, vec![[2.0, 0.0], [0.0, 2.0], [0.0, 0.0]]);
+        assert_eq!(s.min, DVec3::ZERO);
+        assert_eq!(s.max, DVec3::new(2.0, 2.0, 0.5));
+        assert!(s.contains_xy(0.5, 0.5));
+        assert!(s.contains_xy(1.0, 1.0));
+        assert!(!s.contains_xy(1.1, 1.0));
+        assert!(s.contains(DVec3::new(0.9, 0.9, 0.25)));
+        assert!(!s.contains(DVec3::new(1.2, 1.2, 0.25)));
+        assert_relative_eq!(s.top_z(0.5, 0.5), 0.5);
+    }
+
+    #[test]
+    fn prism_rejects_bad_footprints() {
+        let sq = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
+        assert!(Solid::prism(SolidKind::Wall, &sq, 0.0, 1.0).is_some());
+        // A repeated closing corner is dropped.
+        let closed = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y, DVec2::ZERO];
+        assert_eq!(
+            Solid::prism(SolidKind::Wall, &closed, 0.0, 1.0).map(|s| s.footprint.len()),
+            Some(4)
+        );
+        // Not convex (an arrowhead), too few corners, no area, no height, NaN.
+        let arrow = [DVec2::ZERO, DVec2::new(2.0, 1.0), DVec2::new(0.0, 2.0), DVec2::new(0.5, 1.0)];
+        assert!(Solid::prism(SolidKind::Wall, &arrow, 0.0, 1.0).is_none());
+        assert!(Solid::prism(SolidKind::Wall, &sq[..2], 0.0, 1.0).is_none());
+        let flat = [DVec2::ZERO, DVec2::X, DVec2::new(2.0, 0.0)];
+        assert!(Solid::prism(SolidKind::Wall, &flat, 0.0, 1.0).is_none());
+        assert!(Solid::prism(SolidKind::Wall, &sq, 1.0, 1.0).is_none());
+        let nan = [DVec2::ZERO, DVec2::X, DVec2::new(f64::NAN, 1.0)];
+        assert!(Solid::prism(SolidKind::Wall, &nan, 0.0, 1.0).is_none());
+    }
+
+    #[test]
+    fn ray_hits_prism_side_top_and_misses_outside_the_polygon() {
+        let s = triangle();
+        // Through the hypotenuse x + y = 2, from (2, 2) towards the origin at z = 0.25.
+        let r = Ray::new(DVec3::new(2.0, 2.0, 0.25), DVec3::new(-1.0, -1.0, 0.0));
+        let (t, n) = s.ray_entry(&r, 0.0, f64::INFINITY).expect("hit");
+        assert_relative_eq!(t, 2f64.sqrt(), epsilon = 1e-12);
+        assert!(n.distance(DVec3::new(1.0, 1.0, 0.0).normalize()) < 1e-12);
+        // Down onto the top inside the triangle.
+        let r = Ray::new(DVec3::new(0.5, 0.5, 2.0), -DVec3::Z);
+        let (t, n) = s.ray_entry(&r, 0.0, f64::INFINITY).expect("hit");
+        assert_relative_eq!(t, 1.5, epsilon = 1e-12);
+        assert_eq!(n, DVec3::Z);
+        // Down in the bounding box but outside the triangle: a miss, though the box is hit.
+        let r = Ray::new(DVec3::new(1.5, 1.5, 2.0), -DVec3::Z);
+        assert!(s.ray_entry(&r, 0.0, f64::INFINITY).is_none());
+        // Along x at y = 1: enters the side x = 0 and leaves by the hypotenuse at x = 1.
+        let r = Ray::new(DVec3::new(-1.0, 1.0, 0.25), DVec3::X);
+        let (t, n) = s.ray_entry(&r, 0.0, f64::INFINITY).expect("hit");
+        assert_relative_eq!(t, 1.0, epsilon = 1e-12);
+        assert_eq!(n, -DVec3::X);
+        // Parallel to the hypotenuse, just outside it: a miss.
+        let r = Ray::new(DVec3::new(2.1, 0.0, 0.25), DVec3::new(-1.0, 1.0, 0.0));
+        assert!(s.ray_entry(&r, 0.0, f64::INFINITY).is_none());
+        // Starting inside: no entry.
+        let r = Ray::new(DVec3::new(0.3, 0.3, 0.25), DVec3::X);
+        assert!(s.ray_entry(&r, 0.0, f64::INFINITY).is_none());
+    }
+
+    #[test]
+    fn prism_boundary_distance() {
+        let s = triangle();
+        // Inside, nearest the hypotenuse.
+        let d = s.boundary_distance(DVec3::new(0.9, 0.9, 0.25));
+        assert_relative_eq!(d, 0.2 / 2f64.sqrt(), epsilon = 1e-12);
+        // Outside, in front of the hypotenuse.
+        let d = s.boundary_distance(DVec3::new(1.5, 1.5, 0.25));
+        assert_relative_eq!(d, 1.0 / 2f64.sqrt(), epsilon = 1e-12);
+        // A rotated square prism agrees with the box it is.
+        let sq = [DVec2::ZERO, DVec2::X, DVec2::ONE, DVec2::Y];
+        let p = Solid::prism(SolidKind::Wall, &sq, 0.0, 1.0).expect("square");
+        assert_relative_eq!(p.boundary_distance(DVec3::splat(0.4)), 0.4, epsilon = 1e-12);
     }
 
     #[test]

@@ -2,7 +2,8 @@
 //!
 //! [`SyntheticBuilding::office`] lays out a parametric two-storey office
 //! ([`OfficeSpec`]) from convex solids (boxes, and boxes with a sloped top for ramps and
-//! parapets); [`SyntheticBuilding::scan`] "scans" it by ray casting from scanner stations
+//! parapets); [`SyntheticBuilding::stair_case`] lays out a stand-alone stair case
+//! ([`StairSpec`]: straight, L, U or winder) from convex prisms; [`SyntheticBuilding::scan`] "scans" it by ray casting from scanner stations
 //! in every room, corridor, landing and on the stair's head ([`ScanOptions`]); and
 //! [`SyntheticBuilding::truth`] tells what is where ([`BuildingTruth`]), for tests and for
 //! `scanwalk synth`, which writes it next to the cloud as `<cloud file>.truth.json`.
@@ -66,6 +67,63 @@
 //! `ramp_landing_1..3`, `steep_ramp_bottom`, `steep_ramp_top`, `platform`, and every
 //! room's middle. The exact numbers for any spec are in the truth.
 //!
+//! # Stair cases (`StairSpec`)
+//!
+//! Metres, Z up. **Convention**: [`StairSpec::origin`] is the middle of the first riser
+//! where it meets the bottom floor; with [`StairSpec::rotation_deg`] = 0 the first flight
+//! rises along +x (its clear width spans y = −w/2…w/2); a rotation turns everything
+//! anticlockwise about the vertical through the origin. "Left" and "right" are as seen
+//! walking up. With `turn: left` and no rotation (w = width, g = going):
+//!
+//! ```text
+//!   L                          U                             winder (3 winders)
+//!         | flight 2 (+y) |    top <- flight 2 (-x) |        |   flight 2 (+y)   |
+//!         |               |    ---------------------+ half   |                   |
+//!  -------+ . . . . . . . +    ....U_GAP (well/wall)| landing+--------P----------+
+//!  bottom > flight 1 (+x) |    bottom > flight 1 (+x)|       bottom > flight 1  |\ 3 /|
+//!  -------+---------------+    ---------------------+        -------+-----------| 2 \ |
+//!   x=0    x=k1*g  quarter landing w x w                              x=a1*g   |__1__\|
+//! ```
+//!
+//! * **Risers**: [`StairSpec::risers`], or `round(total_rise / riser)` with the actual
+//!   riser `total_rise / count`, or [`DEFAULT_RISERS`]. All risers are equal.
+//! * **Straight**: `n − 1` treads of going g, then the top floor.
+//! * **L**: flight 1 takes `ceil(n / 2)` risers (the last one onto the landing), a square
+//!   quarter landing w × w, flight 2 (turned 90° to the turn side) the rest.
+//! * **U**: as L, but the half landing is (2w + [`U_GAP_M`]) × w and flight 2 runs back
+//!   beside flight 1, [`U_GAP_M`] = 0.2 m away (a wall on the inner side fills the gap;
+//!   without one it is an open well).
+//! * **Winder**: flight 1, then the quarter turn's square w × w cut into
+//!   [`StairSpec::winders`] kite-shaped treads by lines from the inner corner `P` at equal
+//!   angles, then flight 2; the `n − 1 − winders` straight treads are shared between the
+//!   flights, the larger half first.
+//! * **Walking line** ([`StairTruth::walking_line`]): the centre line of a straight stair;
+//!   on a turning stair [`WALKING_LINE_FROM_INNER_M`] = 0.5 m from the inner edge (the
+//!   centre line when narrower than 1 m), straight along the flights and on arcs about the
+//!   inner corner(s) across landings and winders. Each tread's
+//!   [`going`](TreadTruth::going) is its length of the line: g on straight treads, the
+//!   arc `offset × 90° / winders` on a winder (0.26 m at 0.5 m and 3 winders).
+//! * **Closed risers**: each tread (and landing, and the top floor) is a solid block from
+//!   the bottom floor up; **open risers**: slabs [`StairSpec::tread_thickness_m`] thick
+//!   with nothing between them (no nosing either way: the tread's front edge is on the
+//!   riser line).
+//! * **Walls**: [`WALL_THICKNESS_M`] thick along the clear edge of every flight and
+//!   landing on the walled side(s), from below the ground slab to 2.2 m above the top
+//!   floor; an open side has no wall and no rail.
+//! * **Floors**: the ground slab (its top is the bottom floor) reaches 1 m beyond
+//!   everything; the top floor is [`StairSpec::floor_depth_m`] deep past the last riser and
+//!   as wide as the last flight.
+//! * **Places**: `bottom` 1 m before the first riser and `top` 1 m past the last, both on
+//!   the centre line of their flight, and `landing` at the landing's centre (L, U).
+//! * **Stations**: `bottom` (2 m before the first riser), `top` (1.5 m past the last),
+//!   `landing`, `winders` (on the middle winder), and on each flight one in the middle
+//!   (3–7 treads) or two at a quarter and three quarters (8 or more).
+//!
+//! The truth's [`StairTruth`] gives every tread's polygon, height and going on the walking
+//! line, the [`flights`](StairTruth::flights) (straight runs of parallel risers, the
+//! risers onto and off a landing included), the landings, the walking line and both
+//! [`sides`](StairTruth::sides); [`BuildingTruth::floors`] are `bottom` and `top`.
+//!
 //! # Scanning
 //!
 //! 30 stations in the reference office ([`SyntheticBuilding::stations`]): 3 per
@@ -89,15 +147,21 @@ mod prng;
 mod scanner;
 mod slab;
 mod spec;
+mod stair;
+mod stair_plan;
+mod stair_spec;
 mod truth;
 
 pub use geometry::{Hit, Plane, Ray, Solid, SolidKind};
 pub use office::{BUILDING_LENGTH_M, BUILDING_WIDTH_M};
 pub use scanner::{ScanOptions, ScanPattern, Station, SCANNER_HEAD_M, TARGET_POINTS_RANGE};
 pub use spec::{default_door_widths, OfficeSpec, DOOR_NAMES};
+pub use stair::WALL_THICKNESS_M;
+pub use stair_plan::{U_GAP_M, WALKING_LINE_FROM_INNER_M};
+pub use stair_spec::{Side, StairShape, StairSpec, Turn, Walls, DEFAULT_RISERS};
 pub use truth::{
-    BuildingTruth, DoorTruth, FloorTruth, FurnitureTruth, LandingTruth, RampRunTruth, RampTruth,
-    RoomTruth, StairTruth, StationTruth, TreadTruth,
+    BuildingSpec, BuildingTruth, DoorTruth, FlightTruth, FloorTruth, FurnitureTruth, LandingTruth,
+    RampRunTruth, RampTruth, RoomTruth, StairSideTruth, StairTruth, StationTruth, TreadTruth,
 };
 
 use glam::DVec3;
@@ -115,7 +179,7 @@ const PILOT_RAYS_PER_STATION: f64 = 1_500.0;
 #[derive(Debug, Clone)]
 pub struct SyntheticBuilding {
     /// The spec it was laid out from.
-    pub spec: OfficeSpec,
+    pub spec: BuildingSpec,
     solids: Vec<Solid>,
     grid: Grid,
     stations: Vec<Station>,
@@ -150,7 +214,34 @@ impl SyntheticBuilding {
         spec.validate()?;
         let office::Office { solids, truth, stations } = office::build(&spec)?;
         let grid = Grid::build(&solids, GRID_CELL_M);
-        Ok(Self { spec, solids, grid, stations, truth })
+        Ok(Self { spec: BuildingSpec::Office(spec), solids, grid, stations, truth })
+    }
+
+    /// Lays out the stand-alone stair case of `spec` (see the [module docs](self)).
+    ///
+    /// # Errors
+    ///
+    /// [`crate::Error::InvalidSpec`] when a field is not finite or out of range, or the
+    /// riser count does not suit the shape; the error names the field.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use pointenv::synth::{StairShape, StairSpec, SyntheticBuilding};
+    ///
+    /// let spec = StairSpec { risers: Some(12), ..StairSpec::new(StairShape::L, 0.18, 0.27, 1.0) };
+    /// let building = SyntheticBuilding::stair_case(spec)?;
+    /// let stair = &building.truth().stair;
+    /// assert_eq!(stair.flights.len(), 2);
+    /// assert_eq!(stair.landings.len(), 1);
+    /// assert!((building.truth().places["top"][2] - 12.0 * 0.18).abs() < 1e-12);
+    /// # Ok::<(), pointenv::Error>(())
+    /// ```
+    pub fn stair_case(spec: StairSpec) -> Result<Self> {
+        spec.validate()?;
+        let stair::StairCase { solids, truth, stations } = stair::build(&spec)?;
+        let grid = Grid::build(&solids, GRID_CELL_M);
+        Ok(Self { spec: BuildingSpec::StairCase(spec), solids, grid, stations, truth })
     }
 
     /// The ground truth (geometry, stair, ramps, doors, places, stations).
@@ -254,6 +345,24 @@ impl SyntheticBuilding {
 /// ```
 pub fn office(points: usize, seed: u64) -> Result<(PointCloud, BuildingTruth)> {
     let building = SyntheticBuilding::office(OfficeSpec::default())?;
+    let cloud =
+        building.scan(&ScanOptions { target_points: points, seed, ..ScanOptions::default() })?;
+    Ok((cloud, building.truth))
+}
+
+/// The stair case of `spec` scanned with about `points` points and noise seed `seed`, with
+/// its ground truth: what `scanwalk synth stair` writes.
+///
+/// # Errors
+///
+/// [`crate::Error::InvalidSpec`] when the spec is invalid or `points` is outside
+/// [`TARGET_POINTS_RANGE`].
+pub fn stair_case(
+    spec: StairSpec,
+    points: usize,
+    seed: u64,
+) -> Result<(PointCloud, BuildingTruth)> {
+    let building = SyntheticBuilding::stair_case(spec)?;
     let cloud =
         building.scan(&ScanOptions { target_points: points, seed, ..ScanOptions::default() })?;
     Ok((cloud, building.truth))

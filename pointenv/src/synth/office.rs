@@ -10,8 +10,8 @@ use super::scanner::{Station, SCANNER_HEAD_M};
 use super::slab::{merge_edges, slab_with_holes, Edge, Exit, Rect};
 use super::spec::OfficeSpec;
 use super::truth::{
-    BuildingTruth, DoorTruth, FloorTruth, FurnitureTruth, LandingTruth, RampRunTruth, RampTruth,
-    RoomTruth, StairTruth, StationTruth, TreadTruth,
+    BuildingSpec, BuildingTruth, DoorTruth, FloorTruth, FurnitureTruth, LandingTruth, RampRunTruth,
+    RampTruth, RoomTruth, StairTruth, StationTruth, TreadTruth,
 };
 use crate::{Error, Result};
 
@@ -562,7 +562,14 @@ pub(crate) fn build(spec: &OfficeSpec) -> Result<Office> {
         let x0 = core.xs0 + f64::from(i - 1) * core.going;
         let z = f64::from(i) * core.riser;
         b.push(SolidKind::Stair, v3(x0, core.ys0, 0.0), v3(x0 + core.going, core.ys1, z));
-        treads.push(TreadTruth { z, min: [x0, core.ys0], max: [x0 + core.going, core.ys1] });
+        treads.push(TreadTruth {
+            z,
+            min: [x0, core.ys0],
+            max: [x0 + core.going, core.ys1],
+            polygon: Vec::new(),
+            going: None,
+            winder: false,
+        });
     }
     // Close the top riser below the upper slab's edge.
     b.push(
@@ -600,6 +607,13 @@ pub(crate) fn build(spec: &OfficeSpec) -> Result<Office> {
         treads,
         min: [core.xs0, core.ys0],
         max: [core.xs1, core.ys1],
+        shape: None,
+        turn: None,
+        flights: Vec::new(),
+        landings: Vec::new(),
+        walking_line: Vec::new(),
+        walking_line_offset: None,
+        sides: Vec::new(),
     };
     b.place("stair_bottom", [core.xs0 - 0.4, ym_s, 0.0]);
     b.place("stair_top", [core.xs1 + 0.5, ym_s, h]);
@@ -670,6 +684,7 @@ pub(crate) fn build(spec: &OfficeSpec) -> Result<Office> {
                         z: kz,
                         min: [r.x_run1, y0],
                         max: [r.x_le1, y1n],
+                        polygon: Vec::new(),
                     });
                 }
             } else {
@@ -697,6 +712,7 @@ pub(crate) fn build(spec: &OfficeSpec) -> Result<Office> {
                         z: kz,
                         min: [r.x_lw0, y0],
                         max: [r.x_run0, y1n],
+                        polygon: Vec::new(),
                     });
                 } else {
                     b.push(SolidKind::Landing, v3(xb0, y0, 0.0), v3(r.x_run0, y1, h));
@@ -771,7 +787,7 @@ pub(crate) fn build(spec: &OfficeSpec) -> Result<Office> {
         })
         .collect();
     let truth = BuildingTruth {
-        spec: spec.clone(),
+        spec: BuildingSpec::Office(spec.clone()),
         bounds_min: [0.0, 0.0, -slab],
         bounds_max: [lx, ly, 2.0 * h],
         floors,

@@ -125,11 +125,15 @@ pub fn default_door_widths() -> BTreeMap<String, f64> {
     widths.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
 }
 
-fn invalid(field: impl Into<String>, value: impl ToString, reason: impl Into<String>) -> Error {
+pub(crate) fn invalid(
+    field: impl Into<String>,
+    value: impl ToString,
+    reason: impl Into<String>,
+) -> Error {
     Error::InvalidSpec { field: field.into(), value: value.to_string(), reason: reason.into() }
 }
 
-fn check_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<()> {
+pub(crate) fn check_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<()> {
     if !v.is_finite() {
         return Err(invalid(field, v, "must be a finite number"));
     }

@@ -11,28 +11,118 @@ use serde::{Deserialize, Serialize};
 
 use super::geometry::Solid;
 use super::spec::OfficeSpec;
+use super::stair_spec::{Side, StairShape, StairSpec, Turn};
 use crate::{Error, Result};
+
+/// What a synthetic building was laid out from.
+///
+/// Serialized as the spec itself (no tag): an office's truth reads as before, and a stair
+/// case's spec is told apart by its fields (both specs reject unknown fields).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum BuildingSpec {
+    /// The two-storey office ([`super::SyntheticBuilding::office`]).
+    Office(OfficeSpec),
+    /// A stand-alone stair case ([`super::SyntheticBuilding::stair_case`]).
+    StairCase(StairSpec),
+}
+
+impl BuildingSpec {
+    /// The office's spec, if this is an office.
+    pub fn office(&self) -> Option<&OfficeSpec> {
+        match self {
+            BuildingSpec::Office(s) => Some(s),
+            BuildingSpec::StairCase(_) => None,
+        }
+    }
+
+    /// The stair case's spec, if this is a stair case.
+    pub fn stair_case(&self) -> Option<&StairSpec> {
+        match self {
+            BuildingSpec::StairCase(s) => Some(s),
+            BuildingSpec::Office(_) => None,
+        }
+    }
+}
 
 /// A storey's floor.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FloorTruth {
-    /// `ground` or `upper`.
+    /// `ground` or `upper` (the office), `bottom` or `top` (a stair case).
     pub name: String,
     /// Height of the floor surface (m).
     pub z: f64,
-    /// Height of the ceiling above it (m).
+    /// Height of the ceiling above it (m); a stair case has none, and gives the top of its
+    /// walls (or where they would be).
     pub ceiling_z: f64,
 }
 
-/// One tread of the stair (the floors at its foot and head are not treads).
+/// One tread of the stair (the floors at its foot and head, and landings, are not
+/// treads).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TreadTruth {
     /// Height of the tread surface (m).
     pub z: f64,
-    /// Lower corner of the tread's footprint (m).
+    /// Lower corner of the tread's footprint (m; its bounding box when it is a polygon).
     pub min: [f64; 2],
     /// Upper corner of the tread's footprint (m).
     pub max: [f64; 2],
+    /// The tread's footprint, counter-clockwise, riser line to riser line (m); empty when
+    /// it is the rectangle `min`–`max` (the office).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub polygon: Vec<[f64; 2]>,
+    /// Going on the walking line: the length of the walking line on this tread (m); absent
+    /// for the office, whose goings are all [`StairTruth::going`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub going: Option<f64>,
+    /// True for a tapered winder tread.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub winder: bool,
+}
+
+impl TreadTruth {
+    /// The footprint's corners, counter-clockwise: the polygon, or the rectangle.
+    pub fn corners(&self) -> Vec<[f64; 2]> {
+        if self.polygon.is_empty() {
+            let (a, b) = (self.min, self.max);
+            vec![a, [b[0], a[1]], b, [a[0], b[1]]]
+        } else {
+            self.polygon.clone()
+        }
+    }
+}
+
+/// One straight flight of a stair case: a run of parallel risers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlightTruth {
+    /// Index of its first riser in [`StairTruth::riser_heights`].
+    pub first_riser: usize,
+    /// Its risers' heights, bottom first (m).
+    pub riser_heights: Vec<f64>,
+    /// Its treads' goings, riser to riser (m), one fewer than risers.
+    pub goings: Vec<f64>,
+    /// Indices of its treads in [`StairTruth::treads`].
+    pub treads: Vec<usize>,
+    /// Unit horizontal direction of ascent.
+    pub direction: [f64; 2],
+    /// Clear width (m).
+    pub width: f64,
+    /// Middle of the first riser at the height of the surface below it (m).
+    pub start: [f64; 3],
+    /// Middle of the last riser at the height of the surface above it (m).
+    pub end: [f64; 3],
+}
+
+/// One side of a stair case, seen walking up.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StairSideTruth {
+    /// Left or right.
+    pub side: Side,
+    /// Whether a wall stands along it (an open side has no wall and no rail).
+    pub wall: bool,
+    /// The clear edge of the treads and landings on this side, first riser to last (m); a
+    /// wall's face lies on it.
+    pub edge: Vec<[f64; 2]>,
 }
 
 /// The straight stair between the storeys.
@@ -58,6 +148,34 @@ pub struct StairTruth {
     pub min: [f64; 2],
     /// Upper corner of the stair's footprint (m).
     pub max: [f64; 2],
+    /// A stair case's shape (absent for the office's straight stair).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<StairShape>,
+    /// Which way a turning stair case turns.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turn: Option<Turn>,
+    /// A stair case's straight flights, bottom first (empty for the office, whose one
+    /// flight is the whole stair). Risers not in a flight are winders' or a landing's.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub flights: Vec<FlightTruth>,
+    /// The landings between flights, bottom first. Landings are not treads, but the risers
+    /// onto and off them are in [`riser_heights`](Self::riser_heights).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub landings: Vec<LandingTruth>,
+    /// The walking line on the plan, first riser to last (m): the centre line of a
+    /// straight stair; on a turning stair [`walking_line_offset`](Self::walking_line_offset)
+    /// from the inner edge, round the inner corner on arcs (drawn by chords at most 1°
+    /// apart: 3 µm short on a 0.26 m winder). Each tread's [`going`](TreadTruth::going) is
+    /// its share, exact.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub walking_line: Vec<[f64; 2]>,
+    /// Distance of the walking line from the inner edge (m; half the width on a straight
+    /// stair).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub walking_line_offset: Option<f64>,
+    /// Both sides of a stair case, with or without a wall.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sides: Vec<StairSideTruth>,
 }
 
 /// A landing of a ramp.
@@ -71,6 +189,10 @@ pub struct LandingTruth {
     pub min: [f64; 2],
     /// Upper corner of the footprint (m).
     pub max: [f64; 2],
+    /// The footprint, counter-clockwise (m), when it is not the rectangle `min`–`max`
+    /// (a stair case's landing turned away from the axes).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub polygon: Vec<[f64; 2]>,
 }
 
 /// One sloped run of a ramp.
@@ -179,18 +301,19 @@ pub struct StationTruth {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BuildingTruth {
     /// The spec it was built from.
-    pub spec: OfficeSpec,
+    pub spec: BuildingSpec,
     /// Lower corner of the building's bounding box (m).
     pub bounds_min: [f64; 3],
     /// Upper corner of the building's bounding box (m).
     pub bounds_max: [f64; 3],
     /// The storeys' floors, bottom first.
     pub floors: Vec<FloorTruth>,
-    /// The stair.
+    /// The stair (the office's, or the stair case).
     pub stair: StairTruth,
     /// The ramps (`ramp` when the long ramp exists, `steep_ramp` when that exists).
     pub ramps: Vec<RampTruth>,
-    /// The raised platform in `room_s3`: lower and upper corners (m).
+    /// The raised platform in `room_s3`: lower and upper corners (m); all zero for a stair
+    /// case.
     pub platform: [[f64; 3]; 2],
     /// Every doorway.
     pub doors: Vec<DoorTruth>,
@@ -200,11 +323,12 @@ pub struct BuildingTruth {
     pub furniture: Vec<FurnitureTruth>,
     /// The scanner stations the default scan uses.
     pub stations: Vec<StationTruth>,
-    /// Named points on walk surfaces (z = surface height): at least `entrance` (ground
-    /// floor, just inside the entrance) and `top` (upper floor, at the far end), and
-    /// `stair_bottom`, `stair_top`, `ramp_bottom`, `ramp_top` (when the long ramp exists),
-    /// `steep_ramp_bottom`, `steep_ramp_top`, `platform`, and a free point near the middle
-    /// of every room.
+    /// Named points on walk surfaces (z = surface height). The office: at least `entrance`
+    /// (ground floor, just inside the entrance) and `top` (upper floor, at the far end),
+    /// and `stair_bottom`, `stair_top`, `ramp_bottom`, `ramp_top` (when the long ramp
+    /// exists), `steep_ramp_bottom`, `steep_ramp_top`, `platform`, and a free point near
+    /// the middle of every room. A stair case: `bottom`, `top`, and `landing` when it has
+    /// one.
     pub places: BTreeMap<String, [f64; 3]>,
     /// Every solid of the building: the exact geometry that was scanned.
     pub solids: Vec<Solid>,

@@ -42,17 +42,8 @@ enum Command {
     /// (FILE.truth.json beside the cloud).
     Synth {
         /// The building type.
-        #[arg(value_enum)]
+        #[command(subcommand)]
         kind: BuildingKind,
-        /// Number of scanned points (100 k to 10 M+).
-        #[arg(long, default_value_t = 1_000_000)]
-        points: usize,
-        /// Random seed: the same seed gives the same cloud.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Output cloud (.ply, .pcd, .las, .laz, .e57, .xyz, .csv).
-        #[arg(long)]
-        out: PathBuf,
     },
     /// Build the environment model (Q, walk surfaces W, obstacles) and the route graph.
     Model {
@@ -197,18 +188,137 @@ impl TripArgs {
     }
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Subcommand)]
 enum BuildingKind {
     /// The two-storey office: rooms, corridor, doors of several widths, furniture, a stair,
     /// a 1:12 ramp and a short steep ramp.
-    Office,
+    Office {
+        #[command(flatten)]
+        scan: SynthArgs,
+    },
+    /// A stand-alone stair case (straight, L, U or winder) between a bottom and a top
+    /// floor; places `bottom`, `top` (and `landing`).
+    Stair {
+        #[command(flatten)]
+        stair: StairArgs,
+        #[command(flatten)]
+        scan: SynthArgs,
+    },
+}
+
+/// How much to scan and where to write it.
+#[derive(clap::Args)]
+struct SynthArgs {
+    /// Number of scanned points (100 k to 10 M+).
+    #[arg(long, default_value_t = 1_000_000)]
+    points: usize,
+    /// Random seed: the same seed gives the same cloud.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output cloud (.ply, .pcd, .las, .laz, .e57, .xyz, .csv).
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// The stair case's shape and sizes (metres); see `pointenv::synth::StairSpec`.
+#[derive(clap::Args)]
+struct StairArgs {
+    /// Plan shape.
+    #[arg(long, value_enum, default_value = "l")]
+    shape: ShapeArg,
+    /// Which way an L, U or winder stair turns, walking up.
+    #[arg(long, value_enum, default_value = "left")]
+    turn: TurnArg,
+    /// Riser height (0.05–0.30 m).
+    #[arg(long, default_value_t = 0.175)]
+    riser: f64,
+    /// Going, riser to riser on the walking line (0.10–0.50 m).
+    #[arg(long, default_value_t = 0.26)]
+    going: f64,
+    /// Clear width (0.4–3.0 m).
+    #[arg(long, default_value_t = 1.0)]
+    width: f64,
+    /// Sides with a wall (an open side has no wall and no rail).
+    #[arg(long, value_enum, default_value = "both")]
+    walls: WallsArg,
+    /// Number of risers (default 14, or from --total-rise).
+    #[arg(long, conflicts_with = "total_rise")]
+    risers: Option<u32>,
+    /// Height from the bottom to the top floor (m); the riser is adjusted to it.
+    #[arg(long)]
+    total_rise: Option<f64>,
+    /// Open risers: tread slabs with gaps between them.
+    #[arg(long)]
+    open_risers: bool,
+    /// Rotation about the vertical (degrees, anticlockwise); 0: the first flight rises +x.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    rotation: f64,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ShapeArg {
+    Straight,
+    L,
+    U,
+    Winder,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum TurnArg {
+    Left,
+    Right,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum WallsArg {
+    None,
+    Left,
+    Right,
+    Both,
+}
+
+impl StairArgs {
+    fn spec(&self) -> synth::StairSpec {
+        use synth::{StairShape, Turn, Walls};
+        synth::StairSpec {
+            shape: match self.shape {
+                ShapeArg::Straight => StairShape::Straight,
+                ShapeArg::L => StairShape::L,
+                ShapeArg::U => StairShape::U,
+                ShapeArg::Winder => StairShape::Winder,
+            },
+            turn: match self.turn {
+                TurnArg::Left => Turn::Left,
+                TurnArg::Right => Turn::Right,
+            },
+            riser_m: self.riser,
+            risers: self.risers,
+            total_rise_m: self.total_rise,
+            going_m: self.going,
+            width_m: self.width,
+            walls: match self.walls {
+                WallsArg::None => Walls::None,
+                WallsArg::Left => Walls::Left,
+                WallsArg::Right => Walls::Right,
+                WallsArg::Both => Walls::Both,
+            },
+            open_risers: self.open_risers,
+            rotation_deg: self.rotation,
+            ..synth::StairSpec::default()
+        }
+    }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Synth { kind: BuildingKind::Office, points, seed, out } => {
-            synth_office(points, seed, &out)
+        Command::Synth { kind: BuildingKind::Office { scan } } => {
+            synth_write("the synthetic office", &scan, || synth::office(scan.points, scan.seed))
+        }
+        Command::Synth { kind: BuildingKind::Stair { stair, scan } } => {
+            synth_write("the synthetic stair case", &scan, || {
+                synth::stair_case(stair.spec(), scan.points, scan.seed)
+            })
         }
         Command::Model { input, ply, json } => model(&input, ply.as_deref(), json),
         Command::Route { trip, profile, json, svg } => route(&trip, &profile, json, svg.as_deref()),
@@ -243,9 +353,15 @@ fn main() -> ExitCode {
 
 type Result<T> = std::result::Result<T, Box<dyn std::error::Error>>;
 
-fn synth_office(points: usize, seed: u64, out: &Path) -> Result<()> {
-    let spinner = stage_spinner("scanning the synthetic office");
-    let (cloud, truth) = synth::office(points, seed)?;
+/// Scans a synthetic building with `make` and writes the cloud and its truth.
+fn synth_write(
+    what: &str,
+    scan: &SynthArgs,
+    make: impl FnOnce() -> scanwalk::pointenv::Result<(PointCloud, synth::BuildingTruth)>,
+) -> Result<()> {
+    let out = scan.out.as_path();
+    let spinner = stage_spinner(&format!("scanning {what}"));
+    let (cloud, truth) = make()?;
     spinner.set_message("writing");
     ensure_parent(out)?;
     io::write_cloud(out, &cloud, &WriteOptions::default())?;
