@@ -112,7 +112,8 @@
 //!   floor; an open side has no wall and no rail.
 //! * **Floors**: the ground slab (its top is the bottom floor) reaches 1 m beyond
 //!   everything; the top floor is [`StairSpec::floor_depth_m`] deep past the last riser and
-//!   as wide as the last flight.
+//!   reaches 1 m beyond the last flight's sides (not on a U stair's inner side, over the
+//!   bottom flight).
 //! * **Places**: `bottom` 1 m before the first riser and `top` 1 m past the last, both on
 //!   the centre line of their flight, and `landing` at the landing's centre (L, U).
 //! * **Stations**: `bottom` (2 m before the first riser), `top` (1.5 m past the last),

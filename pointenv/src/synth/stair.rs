@@ -30,8 +30,10 @@ const GROUND_MARGIN_M: f64 = 1.0;
 /// The bottom station stands this far before the first riser (m): far enough for the
 /// first treads to lie outside its blind disc (≈ 0.87 m radius).
 const BOTTOM_STATION_M: f64 = 2.0;
-/// The top station stands this far past the last riser (m), at most half the top floor's
-/// depth: it looks down the last flight from beyond its blind disc.
+/// The top station stands this far past the last riser (m), at least 0.5 m inside the
+/// top floor's far edge: it looks down the last flight, the last treads just outside its
+/// blind disc (≈ 0.87 m). (2 m loses a tread of a 0.23/0.35 straight stair: the station
+/// on the flight stands on it, and the tread below is bridged over it.)
 const TOP_STATION_M: f64 = 1.5;
 /// The places `bottom` and `top` are this far before the first and past the last riser
 /// (m): one stands there clear of the nosing, with room to turn.
@@ -197,7 +199,7 @@ pub(crate) fn build(spec: &StairSpec) -> Result<StairCase> {
     if let Some(s) = landing {
         station("landing", centroid(&s.polygon), s.z);
     }
-    let top_station = TOP_STATION_M.min(spec.floor_depth_m / 2.0);
+    let top_station = TOP_STATION_M.min(spec.floor_depth_m - 0.5);
     station("top", plan.end + plan.end_dir * top_station, h);
 
     let mut places = BTreeMap::new();

@@ -19,6 +19,10 @@ pub const WALKING_LINE_FROM_INNER_M: f64 = 0.5;
 /// Gap between the two flights of a U stair (m): wide enough for a wall between them
 /// ([`super::stair::WALL_THICKNESS_M`] fills it from both sides), or an open well.
 pub const U_GAP_M: f64 = 0.2;
+/// The top floor reaches this far beyond the last flight's sides (m), but not on the inner
+/// side of a U stair, where the bottom flight is: a floor to walk away on, wide enough to be
+/// scanned densely from the stations on the stair.
+const TOP_FLOOR_MARGIN_M: f64 = 1.0;
 /// Largest angle (degrees) between the walking line's samples on an arc: the chord of a
 /// 1° step of a 0.5 m arc is 3 µm shorter than the arc.
 const ARC_STEP_DEG: f64 = 1.0;
@@ -81,9 +85,15 @@ pub(crate) struct Plan {
 }
 
 fn rect(a: DVec2, u: DVec2, len: f64, half_w: f64) -> Vec<DVec2> {
-    let v = u.perp() * half_w;
+    rect_sides(a, u, len, half_w, half_w)
+}
+
+/// The rectangle from `a` along `u` for `len`, reaching `left` to the left of the line and
+/// `right` to the right.
+fn rect_sides(a: DVec2, u: DVec2, len: f64, left: f64, right: f64) -> Vec<DVec2> {
+    let v = u.perp();
     let b = a + u * len;
-    vec![a - v, b - v, b + v, a + v]
+    vec![a - v * right, b - v * right, b + v * left, a + v * left]
 }
 
 /// Points on the arc of radius `r` about `c` from angle `a0` to `a1` (radians), both ends
@@ -235,7 +245,9 @@ pub(crate) fn plan(spec: &StairSpec) -> Plan {
             (end, end_dir) = (DVec2::new(s2.x, y1), DVec2::Y);
         }
     }
-    l.push(StepKind::Top, rect(end, end_dir, floor, w / 2.0), vec![], 0.0);
+    let inner_margin = if spec.shape == StairShape::U { 0.0 } else { TOP_FLOOR_MARGIN_M };
+    let (left, right) = (w / 2.0 + inner_margin, w / 2.0 + TOP_FLOOR_MARGIN_M);
+    l.push(StepKind::Top, rect_sides(end, end_dir, floor, left, right), vec![], 0.0);
     Plan { steps: l.steps, flights, inner, outer, walking_offset: d, end, end_dir }
 }
 

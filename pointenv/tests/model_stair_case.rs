@@ -1,0 +1,178 @@
+//! Stairs in the environment model of scanned synthetic stair cases, against their truth:
+//! every flight found, with every riser and going within 1 cm.
+
+use glam::DVec2;
+use pointenv::synth::{
+    BuildingTruth, FlightTruth, ScanOptions, StairShape, StairSpec, SyntheticBuilding, Turn, Walls,
+};
+use pointenv::{EnvironmentBuilder, EnvironmentModel, Stair};
+
+/// Points per scan: a stair case is small, so a few hundred thousand points scan its
+/// treads about as densely as 2 M points scan the office's stair.
+const POINTS: usize = 250_000;
+/// Riser heights and goings must match the truth within this (m).
+const TOL_M: f64 = 0.01;
+
+fn scanned(spec: StairSpec, seed: u64) -> (EnvironmentModel, BuildingTruth) {
+    let b = SyntheticBuilding::stair_case(spec).expect("stair case");
+    let cloud = b
+        .scan(&ScanOptions { target_points: POINTS, seed, ..ScanOptions::default() })
+        .expect("scan");
+    (EnvironmentBuilder::default().build(&cloud).expect("model"), b.truth().clone())
+}
+
+/// The detected stair that is flight `f`: same direction, first nosing at its first riser.
+fn matching<'a>(m: &'a EnvironmentModel, f: &FlightTruth) -> Option<&'a Stair> {
+    let d = DVec2::from(f.direction);
+    let start = DVec2::new(f.start[0], f.start[1]);
+    m.stairs().iter().find(|s| {
+        let first = s.nosings.first().map(|n| ((n.a + n.b) * 0.5).truncate());
+        s.direction.dot(d) > 0.98 && first.is_some_and(|p| p.distance(start) < 0.3)
+    })
+}
+
+/// What is wrong with the detection of each flight (empty: all found and measured).
+fn flight_errors(m: &EnvironmentModel, t: &BuildingTruth) -> Vec<String> {
+    let mut errors = Vec::new();
+    for (k, f) in t.stair.flights.iter().enumerate() {
+        let Some(s) = matching(m, f) else {
+            let found: Vec<_> = m
+                .stairs()
+                .iter()
+                .map(|s| (s.risers(), s.direction, s.nosings.first().map(|n| n.a)))
+                .collect();
+            errors.push(format!("flight {k} not found (stairs: {found:?})"));
+            continue;
+        };
+        if s.risers() != f.riser_heights.len() {
+            errors.push(format!(
+                "flight {k}: {} risers, truth {} ({:?})",
+                s.risers(),
+                f.riser_heights.len(),
+                s.riser_heights_m
+            ));
+            continue;
+        }
+        for (j, (h, th)) in s.riser_heights_m.iter().zip(&f.riser_heights).enumerate() {
+            if (h - th).abs() >= TOL_M {
+                errors.push(format!("flight {k} riser {j}: {h:.4} vs {th:.4}"));
+            }
+        }
+        for (j, (g, tg)) in s.goings_m.iter().zip(&f.goings).enumerate() {
+            if (g - tg).abs() >= TOL_M {
+                errors.push(format!("flight {k} going {j}: {g:.4} vs {tg:.4}"));
+            }
+        }
+    }
+    errors
+}
+
+type Case = (f64, f64, f64, Walls, f64);
+
+/// Scans each case (riser, going, width, walls, rotation) with two seeds, turning left
+/// on even seeds and right on odd ones; the errors of every flight, one line each.
+fn sweep(shape: StairShape, cases: &[Case], open_risers: bool) -> Vec<String> {
+    let mut failures = Vec::new();
+    for (i, &(riser, going, width, walls, rotation_deg)) in cases.iter().enumerate() {
+        for seed in [1 + i as u64, 11 + i as u64] {
+            let turn = if seed % 2 == 0 { Turn::Left } else { Turn::Right };
+            let spec = StairSpec {
+                risers: Some(12),
+                walls,
+                turn,
+                rotation_deg,
+                open_risers,
+                origin: [5.0 * i as f64, -3.0, 0.5],
+                ..StairSpec::new(shape, riser, going, width)
+            };
+            let (m, t) = scanned(spec, seed);
+            for e in flight_errors(&m, &t) {
+                failures.push(format!(
+                    "{shape:?} riser {riser} going {going} width {width} {walls:?} {turn:?} \
+                     rot {rotation_deg} seed {seed}: {e}"
+                ));
+            }
+        }
+    }
+    failures
+}
+
+/// Cases every shape passes: the steep and the shallow end of the risers, the narrow and
+/// the wide end of the widths, every wall choice, turned off the axes.
+const COMMON: [Case; 3] = [
+    (0.23, 0.35, 1.6, Walls::Both, 30.0),
+    (0.16, 0.25, 1.0, Walls::Left, 90.0),
+    (0.19, 0.26, 0.9, Walls::None, 12.5),
+];
+
+fn assert_found(shape: StairShape, extra: &[Case]) {
+    let mut cases = COMMON.to_vec();
+    cases.extend_from_slice(extra);
+    let failures = sweep(shape, &cases, false);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn straight_flights_are_found_and_measured() {
+    assert_found(StairShape::Straight, &[(0.10, 0.35, 1.2, Walls::Right, -135.0)]);
+}
+
+#[test]
+fn l_stair_flights_are_found_and_measured() {
+    assert_found(StairShape::L, &[(0.10, 0.15, 0.6, Walls::None, 0.0)]);
+}
+
+#[test]
+fn u_stair_flights_are_found_and_measured() {
+    assert_found(StairShape::U, &[]);
+}
+
+/// KNOWN GAPS (run with `--ignored`; each line printed is one flight the detector misses
+/// or mismeasures):
+///
+/// * riser 0.23 with going 0.15 (57° pitch, a ship's ladder): no flight is found on any
+///   shape. From the top station the nosings hide the treads below (the sight line is
+///   flatter than the pitch), from below one sees risers; only the stations on the flight
+///   see treads, and the tread under each is in its blind disc.
+/// * riser 0.10 going 0.15 width 0.6 (a straight stair, seed 11): a tread in the blind
+///   discs of two stations has no points, and bridging closes the tread below over it
+///   (one riser of 0.20 m for two). On the U stair the same narrow case measures one
+///   going of flight 2 some 3 cm long.
+/// * riser 0.10 going 0.35 width 1.2, L and U turned by −135° (seed 4): flight 1 is
+///   missed (its last tread, in the blind discs of the landing's and the flight's
+///   stations, is too sparse).
+/// * winders: no stair at all. `follow` (model/stairs.rs) only chains risers within 30°
+///   of the first; flight 1 ends on a winder (tread-sized, not a floor or landing), the
+///   chain turns and is dropped, and neither straight flight ends on a non-tread.
+/// * open risers: a straight open stair is not found; the flights of an open L are, but
+///   with goings up to 4 cm off (no riser face to place the risers: the 4 cm tread slab
+///   edges stand in for it).
+#[test]
+#[ignore = "known gaps of the stair detector; prints what it misses"]
+fn known_gaps() {
+    let mut all = Vec::new();
+    for shape in [StairShape::Straight, StairShape::L, StairShape::U] {
+        let hard = [
+            (0.23, 0.15, 0.8, Walls::Both, 200.0),
+            (0.10, 0.15, 0.6, Walls::None, 0.0),
+            (0.10, 0.35, 1.2, Walls::Right, -135.0),
+        ];
+        all.extend(sweep(shape, &hard, false));
+        all.extend(sweep(shape, &COMMON[..1], true));
+    }
+    all.extend(sweep(StairShape::Winder, &COMMON, false));
+    println!("{}", all.join("\n"));
+}
+
+#[test]
+fn a_winder_stair_has_no_stair_and_no_panic() {
+    // See `known_gaps`: what the detector does today on winders, so that a change shows.
+    let spec =
+        StairSpec { risers: Some(12), ..StairSpec::new(StairShape::Winder, 0.17, 0.27, 1.0) };
+    let (m, t) = scanned(spec, 1);
+    assert_eq!(t.stair.flights.len(), 2);
+    for s in m.stairs() {
+        assert_eq!(s.riser_heights_m.len(), s.treads.len() + 1);
+    }
+    assert!(t.stair.flights.iter().all(|f| matching(&m, f).is_none()), "{:?}", m.stairs());
+}
