@@ -360,8 +360,8 @@ impl Evaluator {
         Ok((evaluation, walk))
     }
 
-    /// The way the profile's body would take from `from` to `to` were its step and slope
-    /// limits lifted to the route graph's highest step and steepest edge: its own width and
+    /// The way the profile's body would take from `from` to `to` were its slope limit, and
+    /// then also its step limit, lifted to the route graph's steepest edge and highest step: its own width and
     /// costs otherwise, so that the stairs and ramps that refuse it are the ones on its way.
     /// When a place too narrow for the body is on every such way (a stair between parapets
     /// the body brushes), its width is lifted too: the planner's message names the narrow
@@ -378,14 +378,20 @@ impl Evaluator {
             .edges()
             .iter()
             .fold((0.0f64, 0.0f64), |(s, g), e| (s.max(e.step_m), g.max(e.grade)));
+        let plan =
+            |p: &routegraph::Profile| plan_route(model, graph, from, to, p, &self.plan_options);
+        // Slopes first, then steps too: a way by a ramp too steep is nearer what the body
+        // can do than a way up a step (a wheelchair user refused by a 1:8 ramp is told of
+        // the ramp, not of the platform's edge beside it).
         let mut lifted = self.profile.route_profile();
-        lifted.max_step_m = lifted.max_step_m.max(step);
         // 100 (rise over run): the steepest grade routegraph's Profile::validate accepts.
         lifted.max_grade = lifted.max_grade.max(grade.min(100.0));
-        plan_route(model, graph, from, to, &lifted, &self.plan_options).ok().or_else(|| {
+        let slopes = plan(&lifted).ok();
+        lifted.max_step_m = lifted.max_step_m.max(step);
+        slopes.or_else(|| plan(&lifted).ok()).or_else(|| {
             lifted.half_width_m = 0.0;
             lifted.comfort_half_width_m = 0.0;
-            plan_route(model, graph, from, to, &lifted, &self.plan_options).ok()
+            plan(&lifted).ok()
         })
     }
 }

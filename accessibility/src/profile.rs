@@ -106,7 +106,11 @@ impl Profile {
     }
 
     /// An older person: 1.58 m woman, the database's slow speed (Schwartz et al. 2008's
-    /// "slow" class: slower and shorter steps), 30° turns, step-to on stairs.
+    /// "slow" class: slower and shorter steps), 30° turns, risers up to 0.20 m
+    /// ([`dhm::capacity`]), step-to on stairs: older people negotiate stairs more slowly
+    /// and more cautiously than younger ones (Startzell et al. 2000, "Stair negotiation in
+    /// older people: a review", J. Am. Geriatr. Soc. 48(5):567–580); both feet on each
+    /// tread is this project's conservative reading of that, not a measured pattern.
     pub fn elderly() -> Profile {
         Profile {
             name: "elderly".into(),
@@ -123,7 +127,8 @@ impl Profile {
         .with_body_step()
     }
 
-    /// A child of about 7: 1.22 m, free speed.
+    /// A child of about 7: 1.22 m, free speed, risers up to 0.30 × leg length (0.192 m,
+    /// [`dhm::capacity`]), walked one foot a tread as children do from about four years.
     pub fn child() -> Profile {
         Profile {
             name: "child".into(),

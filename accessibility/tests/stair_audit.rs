@@ -128,9 +128,16 @@ fn a_wheelchair_is_refused_with_the_stair_and_its_first_riser_named_and_the_stai
 }
 
 #[test]
-fn walkers_refused_or_stopped_by_0_21_m_risers_still_get_the_stair_judged() {
+fn walkers_whose_body_cannot_climb_0_21_m_risers_still_get_the_stair_judged() {
     let o = steep();
-    for profile in [Profile::adult(), Profile::elderly(), Profile::child()] {
+    // 0.21 m is within the adult's own step (0.30 × leg length: 0.275 m, `dhm::capacity`):
+    // no riser refuses it, whatever else may, and the stair is judged.
+    let adult = run(o, Profile::adult(), RuleSet::Ada2010, "entrance", "top");
+    assert_stair_faults(o, &adult);
+    let why = adult.reason.as_deref().unwrap_or_default();
+    assert!(!why.contains("cannot climb") && !why.contains("riser_m"), "{why}");
+    // The older person's 0.20 m and the child's 0.19 m are below it.
+    for profile in [Profile::elderly(), Profile::child()] {
         let e = run(o, profile, RuleSet::Ada2010, "entrance", "top");
         assert!(!e.reachable, "{}", e.profile);
         assert_stair_faults(o, &e);

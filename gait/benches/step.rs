@@ -9,7 +9,7 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use dhm::{Body, Sex, Side};
-use gait::testing::ProfileSurface;
+use gait::testing::{PlanSurface, ProfileSurface, StairShape, Turn};
 use gait::{MostPoints, StepOutcome, WalkOptions, WalkState, Walker};
 use glam::{DVec2, DVec3};
 use pointenv::{
@@ -118,11 +118,16 @@ fn bench(c: &mut Criterion) {
 
     // Issue 7: a stair step (up and down, 0.17 m risers, 0.28 m goings) against a flat step,
     // all on the exact analytic surfaces of `gait::testing`, in one group.
+    // Issue 11: a steep short stair (0.23 m risers, 0.15 m goings: shorter than the foot) up
+    // and down, with the adult's own step (0.275 m plus the 1 cm tolerance).
     let mut g = c.benchmark_group("step/stair_vs_flat");
     let flat = ProfileSurface::flat();
     let stair = ProfileSurface::stair(0.17, 0.28, 8);
     let (top_x, top_z) = stair.top();
-    let cases: [(&str, &ProfileSurface, DVec3, DVec3, f64); 3] = [
+    let steep = ProfileSurface::stair(0.23, 0.15, 8);
+    let (steep_x, steep_z) = steep.top();
+    let back = std::f64::consts::PI;
+    let cases: [(&str, &ProfileSurface, DVec3, DVec3, f64); 5] = [
         ("flat", &flat, DVec3::new(-2.0, 0.0, 0.0), DVec3::new(6.0, 0.0, 0.0), 0.0),
         ("stair_up", &stair, DVec3::new(-1.5, 0.0, 0.0), DVec3::new(top_x + 1.5, 0.0, top_z), 0.0),
         (
@@ -130,10 +135,27 @@ fn bench(c: &mut Criterion) {
             &stair,
             DVec3::new(top_x + 1.5, 0.0, top_z),
             DVec3::new(-1.5, 0.0, 0.0),
-            std::f64::consts::PI,
+            back,
+        ),
+        (
+            "steep_up",
+            &steep,
+            DVec3::new(-1.5, 0.0, 0.0),
+            DVec3::new(steep_x + 1.5, 0.0, steep_z),
+            0.0,
+        ),
+        (
+            "steep_down",
+            &steep,
+            DVec3::new(steep_x + 1.5, 0.0, steep_z),
+            DVec3::new(-1.5, 0.0, 0.0),
+            back,
         ),
     ];
+    let adult_opts =
+        WalkOptions { max_step_height: 0.285, comfortable_riser_m: 0.285, ..opts.clone() };
     for (name, surface, from, to, heading) in cases {
+        let opts = if name.starts_with("steep") { adult_opts.clone() } else { opts.clone() };
         // walk until the next step is a stair step (or 4 steps on the flat)
         let mut state = walker.start(surface, from, heading, Side::Right, &opts).expect("start");
         for _ in 0..12 {
@@ -153,6 +175,24 @@ fn bench(c: &mut Criterion) {
             b.iter(|| walker.step(surface, &rule, black_box(&state), to, &opts))
         });
     }
+    // The turn on an L stair's quarter landing (0.17 m risers, 0.28 m goings, 0.9 m wide):
+    // the first step from the landing onto the second flight.
+    let l = PlanSurface::stair(StairShape::L, 0.17, 0.28, [5, 5], 0.9, Turn::Left);
+    let line = l.walking_line(0.45);
+    let landing_z = 5.0 * 0.17;
+    let mut state = walker.start(&l, line[0], 0.0, Side::Right, &adult_opts).expect("start");
+    for _ in 0..20 {
+        if (state.stance_heel.z - landing_z).abs() < 0.01 {
+            break;
+        }
+        match walker.step(&l, &rule, &state, line[1], &adult_opts).expect("step") {
+            StepOutcome::Stepped(s) => state = walker.advance(&state, &s),
+            StepOutcome::Stopped(r) => panic!("l landing: stopped: {r:?}"),
+        }
+    }
+    g.bench_function("b2_b5_100_frames/l_landing_turn", |b| {
+        b.iter(|| walker.step(&l, &rule, black_box(&state), line[2], &adult_opts))
+    });
     g.finish();
 }
 

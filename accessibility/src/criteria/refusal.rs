@@ -64,7 +64,7 @@ fn classify(ctx: &Context, e: &Edge) -> Option<Refused> {
 
 /// The profile's step, for messages.
 fn step_limit(ctx: &Context) -> String {
-    let max = ctx.profile.route.max_step_m;
+    let max = ctx.profile.max_step_m();
     if max > 0.0 {
         format!("the profile's largest step is {:.0} mm", max * 1000.0)
     } else {
@@ -82,11 +82,15 @@ fn grade_text(grade: f64) -> String {
 /// something else (a narrow place).
 pub fn blockers(ctx: &Context) -> Vec<Blocker> {
     let Some(way) = ctx.refused_way else { return Vec::new() };
-    let cost = &ctx.profile.route;
+    let cost = ctx.profile.route_profile();
+    // An edge refused only for its width is a narrow place, not a riser or a slope: the
+    // planner's message names it.
+    let roomy = routegraph::Profile { half_width_m: 0.0, ..cost.clone() };
     let mut refused: Vec<Refused> = Vec::new();
     for (&id, &from) in way.route.edges.iter().zip(way.route.nodes.iter()) {
         let Some(e) = ctx.graph.edge(id) else { continue };
-        if cost.edge_cost(e, e.rise_from(from)).is_some() {
+        let rise = e.rise_from(from);
+        if cost.edge_cost(e, rise).is_some() || roomy.edge_cost(e, rise).is_some() {
             continue;
         }
         if let Some(r) = classify(ctx, e) {

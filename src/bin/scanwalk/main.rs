@@ -15,7 +15,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use evaluate::EvaluateArgs;
 use scanwalk::dhm::{self, Body, Sex};
-use scanwalk::gait::{Speed, WalkOptions, Walker};
+use scanwalk::gait::{self, Speed, WalkOptions, Walker};
 use scanwalk::plan::region_colour;
 use scanwalk::pointenv::io::{
     self, ReadOptions, ScalarField, ScalarValues, Units, UpAxis, WriteOptions,
@@ -86,6 +86,10 @@ enum Command {
         /// Largest turn a step (degrees).
         #[arg(long, default_value_t = 40.0)]
         max_turn_deg: f64,
+        /// Age group, with the stature the largest riser walked (`dhm::capacity`):
+        /// adult, older or child.
+        #[arg(long, default_value = "adult")]
+        age: String,
         /// Write the motion as BVH.
         #[arg(long)]
         bvh: Option<PathBuf>,
@@ -322,8 +326,8 @@ fn main() -> ExitCode {
         }
         Command::Model { input, ply, json } => model(&input, ply.as_deref(), json),
         Command::Route { trip, profile, json, svg } => route(&trip, &profile, json, svg.as_deref()),
-        Command::Walk { trip, stature, sex, speed, max_turn_deg, bvh, svg, json } => {
-            let body = BodyArgs { stature, sex, speed, max_turn_deg };
+        Command::Walk { trip, stature, sex, speed, max_turn_deg, age, bvh, svg, json } => {
+            let body = BodyArgs { stature, sex, speed, max_turn_deg, age };
             walk(&trip, &body, bvh.as_deref(), svg.as_deref(), json)
         }
         Command::Evaluate {
@@ -468,6 +472,7 @@ struct BodyArgs {
     sex: String,
     speed: String,
     max_turn_deg: f64,
+    age: String,
 }
 
 fn walk(
@@ -488,11 +493,22 @@ fn walk(
     if !(who.max_turn_deg > 0.0 && who.max_turn_deg <= 180.0) {
         return Err(format!("--max-turn-deg {} must be in (0, 180]", who.max_turn_deg).into());
     }
+    let age = match who.age.to_ascii_lowercase().as_str() {
+        "adult" => dhm::AgeGroup::Adult,
+        "older" | "elderly" => dhm::AgeGroup::Older,
+        "child" => dhm::AgeGroup::Child,
+        other => return Err(format!("unknown age `{other}` (use adult, older or child)").into()),
+    };
     let body = Body::new(who.stature, sex, None)?;
+    // One figure for the route and the walk: the body's largest riser, and the route's
+    // tolerance for scan noise on top of it for the walker, as the route graph tests it.
+    let riser = dhm::StepCapacity::of(body.dimensions(), age).max_riser_m;
+    let route_profile = Profile { name: "walker".into(), max_step_m: riser, ..Profile::adult() };
+    let walk_step = riser + route_profile.height_tolerance_m;
     let (start, goal) = trip.endpoints()?;
     let Building { model, graph, mut seconds, .. } = load(&trip.input.cloud, &trip.input.read)?;
     let t = Instant::now();
-    let plan = plan_route(&model, &graph, start, goal, &Profile::adult(), &PlanOptions::default())?;
+    let plan = plan_route(&model, &graph, start, goal, &route_profile, &PlanOptions::default())?;
     seconds.push(("route".to_string(), t.elapsed().as_secs_f64()));
     if let Some(path) = svg {
         ensure_parent(path)?;
@@ -500,7 +516,17 @@ fn walk(
         routegraph::svg::write_plan(path, &model, &graph, route, s0)?;
     }
     let walker = Walker::with_bundled(body, speed)?;
-    let options = WalkOptions { max_turn: who.max_turn_deg.to_radians(), ..WalkOptions::default() };
+    let options = WalkOptions {
+        max_turn: who.max_turn_deg.to_radians(),
+        max_step_height: walk_step,
+        comfortable_riser_m: walk_step,
+        stair_pattern: if age == dhm::AgeGroup::Older {
+            gait::StairPattern::StepTo
+        } else {
+            gait::StairPattern::StepOver
+        },
+        ..WalkOptions::default()
+    };
     let spinner = stage_spinner("walking");
     let walked = walker.walk(&model, &plan.trajectory.points, &options)?;
     spinner.finish_and_clear();
