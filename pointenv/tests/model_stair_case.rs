@@ -31,10 +31,33 @@ fn matching<'a>(m: &'a EnvironmentModel, f: &FlightTruth) -> Option<&'a Stair> {
     })
 }
 
+/// A winder stair is one stair to the detector (its chain of treads turns through the
+/// winders): the whole of it as one flight, each tread's going on the walking line.
+fn whole(t: &BuildingTruth) -> Option<FlightTruth> {
+    let first = t.stair.flights.first()?;
+    let goings = t.stair.treads.iter().map(|tr| tr.going).collect::<Option<Vec<f64>>>()?;
+    Some(FlightTruth {
+        first_riser: 0,
+        riser_heights: t.stair.riser_heights.clone(),
+        goings,
+        treads: (0..t.stair.treads.len()).collect(),
+        ..first.clone()
+    })
+}
+
+/// The flights the detector should find: the truth's, or a winder stair whole.
+fn flights(t: &BuildingTruth) -> Vec<FlightTruth> {
+    if t.stair.shape == Some(StairShape::Winder) {
+        whole(t).into_iter().collect()
+    } else {
+        t.stair.flights.clone()
+    }
+}
+
 /// What is wrong with the detection of each flight (empty: all found and measured).
 fn flight_errors(m: &EnvironmentModel, t: &BuildingTruth) -> Vec<String> {
     let mut errors = Vec::new();
-    for (k, f) in t.stair.flights.iter().enumerate() {
+    for (k, f) in flights(t).iter().enumerate() {
         let Some(s) = matching(m, f) else {
             let found: Vec<_> = m
                 .stairs()
@@ -141,9 +164,6 @@ fn u_stair_flights_are_found_and_measured() {
 /// * riser 0.10 going 0.35 width 1.2, L and U turned by −135° (seed 4): flight 1 is
 ///   missed (its last tread, in the blind discs of the landing's and the flight's
 ///   stations, is too sparse).
-/// * winders: no stair at all. `follow` (model/stairs.rs) only chains risers within 30°
-///   of the first; flight 1 ends on a winder (tread-sized, not a floor or landing), the
-///   chain turns and is dropped, and neither straight flight ends on a non-tread.
 /// * open risers: a straight open stair is not found; the flights of an open L are, but
 ///   with goings up to 4 cm off (no riser face to place the risers: the 4 cm tread slab
 ///   edges stand in for it).
@@ -160,19 +180,24 @@ fn known_gaps() {
         all.extend(sweep(shape, &hard, false));
         all.extend(sweep(shape, &COMMON[..1], true));
     }
-    all.extend(sweep(StairShape::Winder, &COMMON, false));
     println!("{}", all.join("\n"));
 }
 
 #[test]
-fn a_winder_stair_has_no_stair_and_no_panic() {
-    // See `known_gaps`: what the detector does today on winders, so that a change shows.
+fn winder_stairs_are_found_whole_and_measured_on_the_walking_line() {
+    assert_found(StairShape::Winder, &[]);
+}
+
+#[test]
+fn a_winder_stair_turns_a_quarter() {
     let spec =
         StairSpec { risers: Some(12), ..StairSpec::new(StairShape::Winder, 0.17, 0.27, 1.0) };
     let (m, t) = scanned(spec, 1);
-    assert_eq!(t.stair.flights.len(), 2);
-    for s in m.stairs() {
-        assert_eq!(s.riser_heights_m.len(), s.treads.len() + 1);
-    }
-    assert!(t.stair.flights.iter().all(|f| matching(&m, f).is_none()), "{:?}", m.stairs());
+    let whole = whole(&t).expect("winder goings");
+    let s = matching(&m, &whole).expect("the winder stair");
+    assert_eq!(s.directions.len(), s.risers());
+    assert_eq!(s.walking_line.len(), s.risers());
+    // A left quarter turn (the spec's default turn), within a few degrees.
+    assert!((s.turn_deg() - 90.0).abs() < 3.0, "{}", s.turn_deg());
+    assert!((s.walking_line_offset_m - 0.5).abs() < 0.02, "{}", s.walking_line_offset_m);
 }

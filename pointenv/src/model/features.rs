@@ -33,14 +33,33 @@ pub struct Stair {
     /// Height of each riser, bottom to top (m): `treads.len() + 1` of them, from `bottom`
     /// to the first tread, between treads, and from the last tread to `top`.
     pub riser_heights_m: Vec<f64>,
-    /// Going of each tread, nosing to nosing in the walking direction (m), bottom to top.
+    /// Going of each tread, nosing to nosing on the walking line (m), bottom to top: on a
+    /// straight flight along its direction; on a tapered (winder) tread the distance
+    /// between its two nosings' meetings with the walking line (see
+    /// [`walking_line`](Self::walking_line)).
     pub goings_m: Vec<f64>,
     /// Clear width of the flight across the walking direction (m): the median tread's
     /// extent across, from its points and its riser's face (a sparsely scanned tread's
     /// points may not reach both sides, so the narrowest would understate it).
     pub width_m: f64,
-    /// Horizontal unit vector of the walking direction going up.
+    /// Horizontal unit vector of the walking direction going up: the flight's, or on a
+    /// stair that turns through winders its first riser's (see
+    /// [`directions`](Self::directions)).
     pub direction: DVec2,
+    /// Each riser's walking direction going up, bottom to top (`riser_heights_m.len()` of
+    /// them): all the same on a straight flight, turning through the winders.
+    #[serde(default)]
+    pub directions: Vec<DVec2>,
+    /// Where each riser's nosing meets the walking line on the plan, bottom to top: the
+    /// centre line of a straight flight; on a turning stair 0.5 m from the inner edge (the
+    /// centre line when narrower than 1 m). IBC 1011.5.3 measures winder treads on a line
+    /// 12 in (0.305 m) from the narrow end instead.
+    #[serde(default)]
+    pub walking_line: Vec<DVec2>,
+    /// The walking line's distance from the inner edge (m; half the width on a straight
+    /// flight).
+    #[serde(default)]
+    pub walking_line_offset_m: f64,
     /// The nosing of each riser, bottom to top (`riser_heights_m.len()` of them): the
     /// front edge of the surface above it, across the flight, at that surface's height.
     pub nosings: Vec<Segment>,
@@ -50,6 +69,15 @@ impl Stair {
     /// Number of risers.
     pub fn risers(&self) -> usize {
         self.riser_heights_m.len()
+    }
+
+    /// How far the stair turns from its first riser to its last (degrees, counter-clockwise
+    /// positive): 0 on a straight flight, ±90 through a quarter turn of winders.
+    pub fn turn_deg(&self) -> f64 {
+        match (self.directions.first(), self.directions.last()) {
+            (Some(a), Some(b)) => a.perp_dot(*b).atan2(a.dot(*b)).to_degrees(),
+            _ => 0.0,
+        }
     }
 
     /// Total rise from `bottom` to `top` (m).

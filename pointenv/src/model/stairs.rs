@@ -28,9 +28,31 @@ const MAX_TREAD_DEPTH_M: f64 = 0.6;
 /// Shortest contact along a riser (m): half the narrowest stair (0.6 m), so that a
 /// sparsely scanned tread still counts.
 const MIN_RISER_CONTACT_M: f64 = 0.3;
-/// Largest angle between a riser and the flight's direction: the risers of one straight
-/// flight are parallel (a winder turns by less per step).
-const MAX_TURN_DEG: f64 = 30.0;
+/// Largest turn from one riser to the next (degrees): the risers of a straight flight are
+/// parallel; winders turn by 90° / n per step (30° for the usual three in a quarter turn,
+/// 45° for two). A landing's turn (90° on an L stair, 180° on a U) is more: such a stair
+/// is two flights, as a landing is no tread.
+const MAX_STEP_TURN_DEG: f64 = 50.0;
+/// Risers whose contact directions lie within this of a run's first (degrees) are one
+/// straight run, measured in one direction: contact directions (from column offsets)
+/// scatter by up to 13° on a sparse tread (seen on a scanned 0.16/0.25 winder stair); a
+/// winder turns by 30° (three in a quarter turn; four turn by 22.5°, still apart).
+const STRAIGHT_DEG: f64 = 16.0;
+/// Two risers whose directions differ by at least this (degrees) meet at a tapered
+/// tread's narrow end; below it the lines meet far off (nearly parallel risers).
+const MIN_CORNER_TURN_DEG: f64 = 10.0;
+/// A riser line's meeting with its neighbour's is taken as the riser's inner end when it
+/// lies within this of the inner end of its points (m): a tapered tread's points thin out
+/// towards the corner, a newel is about this wide.
+const CORNER_REACH_M: f64 = 0.25;
+/// Distance of the walking line from the inner edge of a turning stair (m), the centre
+/// line on one narrower than twice this: the line most people walk and the one the
+/// synthetic stair cases' goings are given on. (IBC 1011.5.3 measures winder treads on a
+/// walkline 12 in = 0.305 m from the narrow end; ADA 504.2 wants uniform treads, which no
+/// winder has.) The going of a tapered tread is the distance between its nosings'
+/// meetings with the line (IBC: "between the vertical planes of the foremost projection
+/// of adjacent treads at the intersections with the walkline"), the chord of the arc.
+const WALKING_LINE_FROM_INNER_M: f64 = 0.5;
 /// Heights are medians of a surface's points within this many columns of the riser.
 const HEIGHT_REACH: i64 = 3;
 /// Riser face points lie within this many columns of the contact.
@@ -69,16 +91,13 @@ impl Riser {
 /// The stairs of the model.
 pub(crate) fn find(model: &EnvironmentModel, contacts: &Contacts) -> Vec<Stair> {
     let risers = risers(model, contacts);
-    let mut up: Vec<Vec<usize>> = vec![Vec::new(); model.regions.len()];
-    for (k, r) in risers.iter().enumerate() {
-        up[r.lower as usize].push(k);
-    }
+    let steps = Steps::new(model, &risers);
     let mut stairs: Vec<Stair> = Vec::new();
     for first in &risers {
-        if is_tread(model, first.lower, first.dir) || !is_tread(model, first.upper, first.dir) {
+        if !steps.starts_a_stair(first) {
             continue;
         }
-        let Some(chain) = follow(model, &risers, &up, first) else { continue };
+        let Some(chain) = steps.follow(first) else { continue };
         if stairs.iter().any(|s| s.treads.iter().any(|t| chain.iter().any(|r| r.upper == *t))) {
             continue;
         }
@@ -88,6 +107,94 @@ pub(crate) fn find(model: &EnvironmentModel, contacts: &Contacts) -> Vec<Stair> 
         }
     }
     stairs
+}
+
+/// The risers of the model, indexed by the regions they climb from and to.
+struct Steps<'a> {
+    model: &'a EnvironmentModel,
+    risers: &'a [Riser],
+    /// Risers from each region up.
+    up: Vec<Vec<usize>>,
+    /// Risers up to each region.
+    down: Vec<Vec<usize>>,
+}
+
+impl<'a> Steps<'a> {
+    fn new(model: &'a EnvironmentModel, risers: &'a [Riser]) -> Self {
+        let mut up: Vec<Vec<usize>> = vec![Vec::new(); model.regions.len()];
+        let mut down: Vec<Vec<usize>> = vec![Vec::new(); model.regions.len()];
+        for (k, r) in risers.iter().enumerate() {
+            up[r.lower as usize].push(k);
+            down[r.upper as usize].push(k);
+        }
+        Steps { model, risers, up, down }
+    }
+
+    fn up_from(&self, region: RegionId) -> impl Iterator<Item = &'a Riser> + '_ {
+        self.up.get(region as usize).into_iter().flatten().map(|&k| &self.risers[k])
+    }
+
+    fn down_to(&self, region: RegionId) -> impl Iterator<Item = &'a Riser> + '_ {
+        self.down.get(region as usize).into_iter().flatten().map(|&k| &self.risers[k])
+    }
+
+    /// Whether `next` may follow `prev` in one chain: it climbs on from `prev`'s upper
+    /// surface, turned by at most [`MAX_STEP_TURN_DEG`] from `prev` (not from the first
+    /// riser: a chain may turn through winders).
+    fn follows(prev: &Riser, next: &Riser) -> bool {
+        next.lower == prev.upper && next.dir.dot(prev.dir) >= MAX_STEP_TURN_DEG.to_radians().cos()
+    }
+
+    /// Whether the surface between `below` and `above` is a tapered tread: the two risers
+    /// follow each other and their contacts' middles are at most a tread's depth apart. A
+    /// winder's outer end can be deeper than any tread along its riser's direction, but
+    /// its walking line is not.
+    fn tread_between(&self, below: &Riser, above: &Riser) -> bool {
+        Self::follows(below, above)
+            && contact_middle(self.model, below).distance(contact_middle(self.model, above))
+                <= MAX_TREAD_DEPTH_M
+    }
+
+    /// Whether the surface `r` climbs to is a tread of the chain (a chain goes on from it),
+    /// not a floor or landing (the chain ends on it).
+    fn is_step(&self, r: &Riser) -> bool {
+        is_tread(self.model, r.upper, r.dir)
+            || self.up_from(r.upper).any(|n| self.tread_between(r, n))
+    }
+
+    /// Whether `first` is a stair's first riser: from a surface that is no tread (of a
+    /// chain arriving from below) onto one that is.
+    fn starts_a_stair(&self, first: &Riser) -> bool {
+        let from_step = is_tread(self.model, first.lower, first.dir)
+            || self.down_to(first.lower).any(|b| self.tread_between(b, first));
+        !from_step && self.is_step(first)
+    }
+
+    /// The chain of risers from `first` up to a surface that is not a tread, or `None` when
+    /// it ends on a tread (a furniture top) or turns by more than a winder.
+    fn follow(&self, first: &Riser) -> Option<Vec<Riser>> {
+        let mut chain = vec![first.clone()];
+        while chain.len() < MAX_RISERS {
+            let prev = chain.last()?;
+            let next = self
+                .up_from(prev.upper)
+                .filter(|r| Self::follows(prev, r) && chain.iter().all(|c| c.lower != r.upper))
+                .max_by_key(|r| r.contact.pairs.len())?;
+            chain.push(next.clone());
+            if !self.is_step(next) {
+                return Some(chain);
+            }
+        }
+        None
+    }
+}
+
+/// The middle of a riser's contact on the plan: the mean of its columns on both sides.
+fn contact_middle(model: &EnvironmentModel, r: &Riser) -> DVec2 {
+    let mut cols = r.contact.columns(false);
+    cols.extend(r.contact.columns(true));
+    let sum = cols.iter().fold(DVec2::ZERO, |a, &(x, y)| a + model.grid.column_centre(x, y));
+    sum / cols.len().max(1) as f64
 }
 
 /// Every riser between two level regions.
@@ -158,118 +265,61 @@ fn is_tread(model: &EnvironmentModel, region: RegionId, dir: DVec2) -> bool {
         .is_some_and(|(lo, hi)| hi - lo <= MAX_TREAD_DEPTH_M)
 }
 
-/// The chain of risers from `first` up to a surface that is not a tread, or `None` when it
-/// ends on a tread (a furniture top) or turns.
-fn follow(
-    model: &EnvironmentModel,
-    risers: &[Riser],
-    up: &[Vec<usize>],
-    first: &Riser,
-) -> Option<Vec<Riser>> {
-    let cos_turn = MAX_TURN_DEG.to_radians().cos();
-    let dir = first.dir;
-    let mut chain = vec![first.clone()];
-    let mut at = first.upper;
-    while chain.len() < MAX_RISERS {
-        let next = up[at as usize]
-            .iter()
-            .map(|&k| &risers[k])
-            .filter(|r| r.dir.dot(dir) >= cos_turn && chain.iter().all(|c| c.lower != r.upper))
-            .max_by_key(|r| r.contact.pairs.len())?;
-        chain.push(next.clone());
-        at = next.upper;
-        if !is_tread(model, at, dir) {
-            return Some(chain);
-        }
-    }
-    None
-}
-
 /// The stair's figures from its chain of risers (bottom first).
 fn measure(model: &EnvironmentModel, chain: &[Riser]) -> Option<Stair> {
-    let seed_dir = chain
-        .iter()
-        .fold(DVec2::ZERO, |acc, r| acc + r.dir * r.contact.pairs.len() as f64)
-        .try_normalize()?;
-    // The faces of the risers: their points, in the middle of each riser's height.
-    let faces: Vec<Vec<DVec3>> = chain
-        .iter()
-        .map(|r| {
-            let mut cols = r.contact.columns(false);
-            cols.extend(r.contact.columns(true));
-            let m = FACE_MARGIN * r.height();
-            model
-                .face_points_near(&cols, FACE_REACH, r.z_lower + m, r.z_upper - m)
-                .into_iter()
-                .filter(|(_, n)| n.truncate().dot(seed_dir).abs() >= FACE_MIN_ALIGN)
-                .map(|(p, _)| p)
-                .collect()
-        })
-        .collect();
-    let dir = faces
-        .iter()
-        .filter_map(|f| face_normal(f, seed_dir))
-        .fold(DVec2::ZERO, |acc, n| acc + n)
-        .try_normalize()
-        .unwrap_or(seed_dir);
-    let across = dir.perp();
-    // Each riser's position along the flight: its face's median, or, without a face seen,
-    // half way between the columns on both sides of the contact.
+    let runs = straight_runs(chain);
+    // Each riser's face is sought along its run's contacts' direction.
+    let towards: Vec<DVec2> = runs.iter().flat_map(|r| vec![r.1; r.0.len()]).collect();
+    let faces: Vec<Vec<DVec3>> =
+        chain.iter().zip(&towards).map(|(r, &d)| face_points(model, r, d)).collect();
+    let straight = runs.len() == 1;
+    let mut dirs = Vec::with_capacity(chain.len());
+    for (range, seed_dir) in &runs {
+        dirs.extend(vec![run_direction(&faces[range.clone()], *seed_dir); range.len()]);
+    }
+    // Each riser's position along its direction: its face's median, or, without a face
+    // seen, half way between the columns on both sides of the contact.
     let positions: Vec<f64> = chain
         .iter()
         .zip(&faces)
-        .map(|(r, f)| {
-            let mut s: Vec<f64> = f.iter().map(|p| p.truncate().dot(dir)).collect();
-            if s.len() >= MIN_FACE_POINTS {
-                median(&mut s)
-            } else {
-                let mean = |side_b| {
-                    let c = r.contact.columns(side_b);
-                    let sum: f64 =
-                        c.iter().map(|&(x, y)| model.grid.column_centre(x, y).dot(dir)).sum();
-                    sum / c.len().max(1) as f64
-                };
-                Some((mean(false) + mean(true)) * 0.5)
-            }
-        })
+        .zip(&dirs)
+        .map(|((r, f), &dir)| riser_position(model, r, f, dir))
         .collect::<Option<_>>()?;
-    let goings: Vec<f64> = positions.windows(2).map(|w| w[1] - w[0]).collect();
+    // Each riser's extent along its line: that of the surface above it, the top's as the
+    // tread below it (all points, no quantiles: a tread's points end at its parapets, and
+    // the riser's face points face along the flight), with its riser's face.
+    let treads: Vec<RegionId> = chain[1..].iter().map(|r| r.lower).collect();
+    if treads.is_empty() {
+        return None;
+    }
+    let extents: Vec<(f64, f64)> = (0..chain.len())
+        .map(|k| {
+            let t = k.min(treads.len() - 1);
+            across_extent(model, treads[t], &faces[t], dirs[k].perp())
+        })
+        .collect();
+    // The median tread's width: a sparse tread's points may not reach both sides.
+    let mut widths: Vec<f64> = extents[..treads.len()].iter().map(|e| e.1 - e.0).collect();
+    let width = median(&mut widths).unwrap_or(0.0);
+    let lines: Vec<Line> = (0..chain.len())
+        .map(|k| Line { dir: dirs[k], at: positions[k], extent: extents[k] })
+        .collect();
+    let (walking_line, offset) = walking_line(&lines, width, straight);
+    let goings: Vec<f64> = (1..lines.len())
+        .map(|k| {
+            let mid = (dirs[k - 1] + dirs[k]).try_normalize().unwrap_or(dirs[k]);
+            (walking_line[k] - walking_line[k - 1]).dot(mid)
+        })
+        .collect();
     if goings.iter().any(|&g| g <= model.grid.size) {
         return None;
     }
-    // Width: each tread's extent across the flight, with its riser's face (a sparse
-    // tread's points may not reach both sides). All points, no quantiles: a tread's points
-    // end at its parapets, and the riser's face points face along the flight.
-    let treads: Vec<RegionId> = chain[1..].iter().map(|r| r.lower).collect();
-    let across_extent = |k: usize| {
-        let own = extent_along(model, treads[k], across, (0.0, 1.0));
-        let face = faces[k]
-            .iter()
-            .map(|p| p.truncate().dot(across))
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s), hi.max(s)));
-        match own {
-            Some((lo, hi)) => (lo.min(face.0), hi.max(face.1)),
-            None if face.0 <= face.1 => face,
-            None => (0.0, 0.0),
-        }
-    };
-    let extents: Vec<(f64, f64)> = (0..treads.len()).map(across_extent).collect();
-    // The median tread's width: a sparse tread's points may not reach both sides.
-    let mut widths: Vec<f64> = extents.iter().map(|e| e.1 - e.0).collect();
-    let width = median(&mut widths).unwrap_or(0.0);
     let nosings = chain
         .iter()
-        .zip(&positions)
-        .enumerate()
-        .map(|(k, (r, &s))| {
-            // The nosing spans the surface above: the tread's extent, the top's as the
-            // tread below it.
-            let (lo, hi) = extents[k.min(extents.len() - 1)];
-            let at = |t: f64| {
-                let xy = dir * s + across * t;
-                DVec3::new(xy.x, xy.y, r.z_upper)
-            };
-            Segment { a: at(lo), b: at(hi) }
+        .zip(&lines)
+        .map(|(r, l)| Segment {
+            a: l.point(l.extent.0, r.z_upper),
+            b: l.point(l.extent.1, r.z_upper),
         })
         .collect();
     Some(Stair {
@@ -280,9 +330,159 @@ fn measure(model: &EnvironmentModel, chain: &[Riser]) -> Option<Stair> {
         riser_heights_m: chain.iter().map(Riser::height).collect(),
         goings_m: goings,
         width_m: width,
-        direction: dir,
+        direction: dirs[0],
+        directions: dirs,
+        walking_line,
+        walking_line_offset_m: offset,
         nosings,
     })
+}
+
+/// The points of a riser's face, in the middle of its height, facing along `towards`.
+fn face_points(model: &EnvironmentModel, r: &Riser, towards: DVec2) -> Vec<DVec3> {
+    let mut cols = r.contact.columns(false);
+    cols.extend(r.contact.columns(true));
+    let m = FACE_MARGIN * r.height();
+    model
+        .face_points_near(&cols, FACE_REACH, r.z_lower + m, r.z_upper - m)
+        .into_iter()
+        .filter(|(_, n)| n.truncate().dot(towards).abs() >= FACE_MIN_ALIGN)
+        .map(|(p, _)| p)
+        .collect()
+}
+
+/// The chain's straight runs, bottom first: each a range of risers whose contacts'
+/// directions lie within [`STRAIGHT_DEG`] of the run's first, with their direction
+/// (weighted by contact length). A straight flight is one run, each winder its own.
+fn straight_runs(chain: &[Riser]) -> Vec<(std::ops::Range<usize>, DVec2)> {
+    let cos_straight = STRAIGHT_DEG.to_radians().cos();
+    let mut runs = Vec::new();
+    let mut start = 0;
+    for k in 1..=chain.len() {
+        if k < chain.len() && chain[k].dir.dot(chain[start].dir) >= cos_straight {
+            continue;
+        }
+        let dir = chain[start..k]
+            .iter()
+            .fold(DVec2::ZERO, |acc, r| acc + r.dir * r.contact.pairs.len() as f64)
+            .try_normalize()
+            .unwrap_or(chain[start].dir);
+        runs.push((start..k, dir));
+        start = k;
+    }
+    runs
+}
+
+/// A straight run's walking direction: its risers' face normals summed, or its contacts'
+/// direction when no face is seen well.
+fn run_direction(faces: &[Vec<DVec3>], seed_dir: DVec2) -> DVec2 {
+    faces
+        .iter()
+        .filter_map(|f| face_normal(f, seed_dir))
+        .fold(DVec2::ZERO, |acc, n| acc + n)
+        .try_normalize()
+        .unwrap_or(seed_dir)
+}
+
+/// A riser's position along `dir`: its face's median, or, with too few face points, half
+/// way between the columns on both sides of its contact.
+fn riser_position(model: &EnvironmentModel, r: &Riser, face: &[DVec3], dir: DVec2) -> Option<f64> {
+    let mut s: Vec<f64> = face.iter().map(|p| p.truncate().dot(dir)).collect();
+    if s.len() >= MIN_FACE_POINTS {
+        return median(&mut s);
+    }
+    let mean = |side_b| {
+        let c = r.contact.columns(side_b);
+        let sum: f64 = c.iter().map(|&(x, y)| model.grid.column_centre(x, y).dot(dir)).sum();
+        sum / c.len().max(1) as f64
+    };
+    Some((mean(false) + mean(true)) * 0.5)
+}
+
+/// A tread's extent along `across`, with its riser's face (a sparse tread's points may
+/// not reach both sides).
+fn across_extent(
+    model: &EnvironmentModel,
+    tread: RegionId,
+    face: &[DVec3],
+    across: DVec2,
+) -> (f64, f64) {
+    let own = extent_along(model, tread, across, (0.0, 1.0));
+    let f = face
+        .iter()
+        .map(|p| p.truncate().dot(across))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(s), hi.max(s)));
+    match own {
+        Some((lo, hi)) => (lo.min(f.0), hi.max(f.1)),
+        None if f.0 <= f.1 => f,
+        None => (0.0, 0.0),
+    }
+}
+
+/// A riser's line on the plan: the points `x` with `x · dir = at`, its nosing from
+/// `extent.0` to `extent.1` along `dir.perp()` (to the left going up).
+#[derive(Debug, Clone, Copy)]
+struct Line {
+    dir: DVec2,
+    at: f64,
+    extent: (f64, f64),
+}
+
+impl Line {
+    /// The point `t` along the line, at height `z`.
+    fn point(&self, t: f64, z: f64) -> DVec3 {
+        (self.dir * self.at + self.dir.perp() * t).extend(z)
+    }
+
+    /// Where this line meets `other`, as a place along this line, when they turn by at
+    /// least [`MIN_CORNER_TURN_DEG`] from each other.
+    fn meets(&self, other: &Line) -> Option<f64> {
+        let cross = self.dir.perp_dot(other.dir);
+        if cross.abs() < MIN_CORNER_TURN_DEG.to_radians().sin() {
+            return None;
+        }
+        // x = dir·at + perp·t on `other`: dir·other.dir·at + perp·other.dir·t = other.at.
+        let t = (other.at - self.dir.dot(other.dir) * self.at) / self.dir.perp().dot(other.dir);
+        t.is_finite().then_some(t)
+    }
+}
+
+/// Where each riser's nosing meets the walking line, and the line's distance from the
+/// inner edge (m). A straight flight's line is its centre line; a turning stair's is
+/// [`WALKING_LINE_FROM_INNER_M`] from the inner end of each nosing (the centre line when
+/// narrower than twice that), the inner end being where the riser meets its turned
+/// neighbours (the narrow end of a tapered tread) when that is near its points' end.
+fn walking_line(lines: &[Line], width: f64, straight: bool) -> (Vec<DVec2>, f64) {
+    let mid = |l: &Line| (l.extent.0 + l.extent.1) * 0.5;
+    if straight {
+        let pts = lines.iter().map(|l| l.point(mid(l), 0.0).truncate()).collect();
+        return (pts, width * 0.5);
+    }
+    // The turn's sign: left (counter-clockwise) when positive; the inner side is the left.
+    let turn: f64 = lines.windows(2).map(|w| w[0].dir.perp_dot(w[1].dir)).sum();
+    let left = turn > 0.0;
+    let offset = WALKING_LINE_FROM_INNER_M.min(width * 0.5);
+    let pts = (0..lines.len())
+        .map(|k| {
+            let l = &lines[k];
+            let end = if left { l.extent.1 } else { l.extent.0 };
+            let corners: Vec<f64> = [k.checked_sub(1), Some(k + 1)]
+                .into_iter()
+                .flatten()
+                .filter_map(|j| lines.get(j))
+                .filter_map(|o| l.meets(o))
+                .filter(|t| (t - end).abs() <= CORNER_REACH_M)
+                .collect();
+            let inner = if corners.is_empty() {
+                end
+            } else {
+                corners.iter().sum::<f64>() / corners.len() as f64
+            };
+            let t = if left { inner - offset } else { inner + offset };
+            l.point(t, 0.0).truncate()
+        })
+        .collect();
+    (pts, offset)
 }
 
 /// The horizontal normal of a riser face (sign along `towards`): the minor axis of its
