@@ -128,6 +128,10 @@ const COMMON: [Case; 3] = [
     (0.19, 0.26, 0.9, Walls::None, 12.5),
 ];
 
+/// A ship's ladder: riser 0.23, going 0.15 (57° pitch), scanned from a station at each
+/// flight's foot and one every few treads on it (see `pointenv::synth` stair stations).
+const STEEP: Case = (0.23, 0.15, 0.8, Walls::Both, 200.0);
+
 fn assert_found(shape: StairShape, extra: &[Case]) {
     let mut cases = COMMON.to_vec();
     cases.extend_from_slice(extra);
@@ -137,46 +141,39 @@ fn assert_found(shape: StairShape, extra: &[Case]) {
 
 #[test]
 fn straight_flights_are_found_and_measured() {
-    assert_found(StairShape::Straight, &[(0.10, 0.35, 1.2, Walls::Right, -135.0)]);
+    assert_found(StairShape::Straight, &[(0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP]);
 }
 
 #[test]
 fn l_stair_flights_are_found_and_measured() {
-    assert_found(StairShape::L, &[(0.10, 0.15, 0.6, Walls::None, 0.0)]);
+    assert_found(
+        StairShape::L,
+        &[(0.10, 0.15, 0.6, Walls::None, 0.0), (0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP],
+    );
 }
 
 #[test]
 fn u_stair_flights_are_found_and_measured() {
-    assert_found(StairShape::U, &[]);
+    assert_found(StairShape::U, &[(0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP]);
 }
 
 /// KNOWN GAPS (run with `--ignored`; each line printed is one flight the detector misses
 /// or mismeasures):
 ///
-/// * riser 0.23 with going 0.15 (57° pitch, a ship's ladder): no flight is found on any
-///   shape. From the top station the nosings hide the treads below (the sight line is
-///   flatter than the pitch), from below one sees risers; only the stations on the flight
-///   see treads, and the tread under each is in its blind disc.
-/// * riser 0.10 going 0.15 width 0.6 (a straight stair, seed 11): a tread in the blind
+/// * riser 0.10 going 0.15 width 0.6 (a straight stair, seeds 2 and 12): a tread in the blind
 ///   discs of two stations has no points, and bridging closes the tread below over it
 ///   (one riser of 0.20 m for two). On the U stair the same narrow case measures one
 ///   going of flight 2 some 3 cm long.
-/// * riser 0.10 going 0.35 width 1.2, L and U turned by −135° (seed 4): flight 1 is
-///   missed (its last tread, in the blind discs of the landing's and the flight's
-///   stations, is too sparse).
-/// * open risers: a straight open stair is not found; the flights of an open L are, but
-///   with goings up to 4 cm off (no riser face to place the risers: the 4 cm tread slab
-///   edges stand in for it).
+/// * open risers: a straight open stair (0.23/0.35, 1.6 m wide, turned 30°) is found on
+///   one seed with goings up to 11 cm off and not at all on the other; the flights of an
+///   open L and U are found, with goings up to 6 cm off (no riser face to place the risers:
+///   the 4 cm tread slab edges stand in for it), and flight 2 of the U is missed on seed 11.
 #[test]
 #[ignore = "known gaps of the stair detector; prints what it misses"]
 fn known_gaps() {
     let mut all = Vec::new();
     for shape in [StairShape::Straight, StairShape::L, StairShape::U] {
-        let hard = [
-            (0.23, 0.15, 0.8, Walls::Both, 200.0),
-            (0.10, 0.15, 0.6, Walls::None, 0.0),
-            (0.10, 0.35, 1.2, Walls::Right, -135.0),
-        ];
+        let hard = [(0.10, 0.15, 0.6, Walls::None, 0.0)];
         all.extend(sweep(shape, &hard, false));
         all.extend(sweep(shape, &COMMON[..1], true));
     }

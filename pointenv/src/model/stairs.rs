@@ -305,12 +305,7 @@ fn measure(model: &EnvironmentModel, chain: &[Riser]) -> Option<Stair> {
         .map(|k| Line { dir: dirs[k], at: positions[k], extent: extents[k] })
         .collect();
     let (walking_line, offset) = walking_line(&lines, width, straight);
-    let goings: Vec<f64> = (1..lines.len())
-        .map(|k| {
-            let mid = (dirs[k - 1] + dirs[k]).try_normalize().unwrap_or(dirs[k]);
-            (walking_line[k] - walking_line[k - 1]).dot(mid)
-        })
-        .collect();
+    let goings = goings_on(&lines, &walking_line);
     if goings.iter().any(|&g| g <= model.grid.size) {
         return None;
     }
@@ -447,6 +442,20 @@ impl Line {
     }
 }
 
+/// Each tread's going: the step between its two risers' walking-line points along the
+/// mean of their directions (on a straight run, the risers' distance; on a tapered tread,
+/// the chord between the points, which lies along that mean when both are as far from
+/// the corner).
+fn goings_on(lines: &[Line], walking_line: &[DVec2]) -> Vec<f64> {
+    (1..lines.len().min(walking_line.len()))
+        .map(|k| {
+            let (a, b) = (lines[k - 1].dir, lines[k].dir);
+            let mid = (a + b).try_normalize().unwrap_or(b);
+            (walking_line[k] - walking_line[k - 1]).dot(mid)
+        })
+        .collect()
+}
+
 /// Where each riser's nosing meets the walking line, and the line's distance from the
 /// inner edge (m). A straight flight's line is its centre line; a turning stair's is
 /// [`WALKING_LINE_FROM_INNER_M`] from the inner end of each nosing (the centre line when
@@ -520,4 +529,70 @@ fn face_normal(points: &[DVec3], towards: DVec2) -> Option<DVec2> {
     };
     let v = v.try_normalize()?;
     Some(if v.dot(towards) < 0.0 { -v } else { v })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A left quarter turn through three winders about the inner corner at the origin, 1 m
+    /// wide: a riser before, the winders' four risers through the corner, two after.
+    fn quarter_turn(winder_inner_end: f64) -> Vec<Line> {
+        let dir = |deg: f64| DVec2::from_angle(deg.to_radians());
+        let straight = |deg: f64, at: f64| Line { dir: dir(deg), at, extent: (-1.0, 0.0) };
+        // A winder riser reaches the outer corner's edge: 1 / cos 30° from the corner.
+        let winder = |deg: f64| Line {
+            dir: dir(deg),
+            at: 0.0,
+            extent: (-1.0 / 30f64.to_radians().cos(), winder_inner_end),
+        };
+        vec![
+            straight(0.0, -0.25),
+            straight(0.0, 0.0),
+            winder(30.0),
+            winder(60.0),
+            straight(90.0, 0.0),
+            straight(90.0, 0.25),
+            straight(90.0, 0.5),
+        ]
+    }
+
+    #[test]
+    fn winder_goings_are_chords_on_the_walking_line() {
+        // Thinned-out points short of the corner still find it where the risers meet.
+        for inner_end in [0.0, -0.1] {
+            let lines = quarter_turn(inner_end);
+            let (pts, offset) = walking_line(&lines, 1.0, false);
+            assert_eq!(offset, WALKING_LINE_FROM_INNER_M);
+            let chord = 2.0 * 0.5 * 15f64.to_radians().sin();
+            let want = [0.25, chord, chord, chord, 0.25, 0.25];
+            let got = goings_on(&lines, &pts);
+            assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(want) {
+                assert!((g - w).abs() < 1e-9, "{got:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_straight_run_walks_its_centre_line() {
+        let lines: Vec<Line> = (0..3)
+            .map(|k| Line { dir: DVec2::X, at: 0.3 * k as f64, extent: (-0.4, 0.6) })
+            .collect();
+        let (pts, offset) = walking_line(&lines, 1.0, true);
+        assert_eq!(offset, 0.5);
+        assert!(pts.iter().all(|p| (p.y - 0.1).abs() < 1e-12));
+        let g = goings_on(&lines, &pts);
+        assert!(g.iter().all(|g| (g - 0.3).abs() < 1e-12), "{g:?}");
+    }
+
+    #[test]
+    fn parallel_lines_do_not_meet() {
+        let a = Line { dir: DVec2::X, at: 0.0, extent: (0.0, 1.0) };
+        let b = Line { dir: DVec2::X, at: 0.3, extent: (0.0, 1.0) };
+        assert_eq!(a.meets(&b), None);
+        let c = Line { dir: DVec2::Y, at: 0.5, extent: (0.0, 1.0) };
+        // `a` is the line x = 0 (its t is y), `c` the line y = 0.5.
+        assert!((a.meets(&c).unwrap_or(f64::NAN) - 0.5).abs() < 1e-12);
+    }
 }

@@ -45,6 +45,61 @@ const TWO_STATION_TREADS: usize = 8;
 /// See [`TWO_STATION_TREADS`].
 const ONE_STATION_TREADS: usize = 3;
 
+/// Flights steeper than this (degrees) get the stations of [`steep_view`]: from the top
+/// station (1.5 m past the last riser, head 1.5 m up) sight lines down the flight fall at
+/// most 45° (depth over distance ≤ (1.5 + rise) / (1.5 + run) < 1), flatter than the
+/// flight, so its nosings hide every tread; from the bottom the treads are seen at grazing
+/// angles only.
+const STEEP_PITCH_DEG: f64 = 45.0;
+/// A station sees a surface this far below its head at the least (m): a tread nearly at
+/// head height is seen edge on.
+const MIN_VIEW_DEPTH_M: f64 = 0.1;
+
+/// The horizontal radius of a station's blind disc on a surface `depth` below its head
+/// (m): the scanner sees down to −60°.
+fn blind_radius(depth: f64) -> f64 {
+    depth / 60f64.to_radians().tan()
+}
+
+/// On a steep flight, the treads a station standing on one sees: those from `nearest`
+/// steps up (the first beyond its blind disc, `k · going ≥ blind_radius(head − k ·
+/// riser)`) to the last below its head; the stations stand every `stride` treads (that
+/// many are seen from each), from the first tread.
+fn steep_view(riser: f64, going: f64) -> (usize, usize) {
+    let nearest = (SCANNER_HEAD_M / (going * 60f64.to_radians().tan() + riser)).ceil() as usize;
+    let farthest = ((SCANNER_HEAD_M - MIN_VIEW_DEPTH_M) / riser).floor() as usize;
+    (nearest, (farthest + 1).saturating_sub(nearest).max(1))
+}
+
+/// How far before a steep flight's first riser its foot station stands (m): just past the
+/// blind disc on the first tread, so that it sees the treads below those the first
+/// station on the flight sees.
+fn foot_station_m(riser: f64, going: f64) -> f64 {
+    (blind_radius(SCANNER_HEAD_M - riser) - going * 0.5).max(0.0) + going
+}
+
+/// Where a steep flight's foot station stands: `distance` before its first riser's middle
+/// `start` on the bottom floor; on a landing (too shallow for that) in its corner farthest
+/// from `start`, [`STATION_FROM_EDGE_M`] in from its edges.
+fn foot_station(below: &stair_plan::Step, start: DVec2, dir: DVec2, distance: f64) -> DVec2 {
+    if below.kind != StepKind::Landing {
+        return start - dir * distance;
+    }
+    let c = centroid(&below.polygon);
+    let far = below
+        .polygon
+        .iter()
+        .copied()
+        .max_by(|a, b| a.distance_squared(start).total_cmp(&b.distance_squared(start)))
+        .unwrap_or(c);
+    // Landings are rectangles on the plan's axes: in from both edges towards the middle.
+    far + (c - far).signum() * STATION_FROM_EDGE_M
+}
+
+/// A station in a landing's corner stands this far from both edges (m): a tripod's
+/// footprint.
+const STATION_FROM_EDGE_M: f64 = 0.15;
+
 /// The laid-out stair case.
 pub(crate) struct StairCase {
     pub solids: Vec<Solid>,
@@ -177,9 +232,19 @@ pub(crate) fn build(spec: &StairSpec) -> Result<StairCase> {
         stations.push(Station { name: name.to_string(), position: DVec3::from_array(q) });
     };
     station("bottom", DVec2::new(-BOTTOM_STATION_M.min(spec.floor_depth_m), 0.0), 0.0);
+    let (riser, going) = (spec.riser_height(), spec.going_m);
+    let steep = riser.atan2(going).to_degrees() > STEEP_PITCH_DEG;
     for (k, fl) in plan.flights.iter().enumerate() {
         let treads = fl.risers - 1;
-        let picks: Vec<usize> = if treads >= TWO_STATION_TREADS {
+        let below = &plan.steps[fl.first_riser];
+        if steep && matches!(below.kind, StepKind::Bottom | StepKind::Landing) {
+            let at = foot_station(below, fl.start, fl.dir, foot_station_m(riser, going));
+            station(&format!("foot_{}", k + 1), at, below.z);
+        }
+        let picks: Vec<usize> = if steep {
+            let (nearest, stride) = steep_view(riser, going);
+            (0..treads.saturating_sub(nearest)).step_by(stride).collect()
+        } else if treads >= TWO_STATION_TREADS {
             vec![treads / 4, 3 * treads / 4]
         } else if treads >= ONE_STATION_TREADS {
             vec![treads / 2]
