@@ -132,6 +132,10 @@ const COMMON: [Case; 3] = [
 /// flight's foot and one every few treads on it (see `pointenv::synth` stair stations).
 const STEEP: Case = (0.23, 0.15, 0.8, Walls::Both, 200.0);
 
+/// A shallow narrow stair, riser 0.10, going 0.15, 0.6 m wide: a short flight, whose two
+/// stations stand on its first and last treads so that no tread lies in both blind discs.
+const NARROW: Case = (0.10, 0.15, 0.6, Walls::None, 0.0);
+
 fn assert_found(shape: StairShape, extra: &[Case]) {
     let mut cases = COMMON.to_vec();
     cases.extend_from_slice(extra);
@@ -141,15 +145,12 @@ fn assert_found(shape: StairShape, extra: &[Case]) {
 
 #[test]
 fn straight_flights_are_found_and_measured() {
-    assert_found(StairShape::Straight, &[(0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP]);
+    assert_found(StairShape::Straight, &[(0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP, NARROW]);
 }
 
 #[test]
 fn l_stair_flights_are_found_and_measured() {
-    assert_found(
-        StairShape::L,
-        &[(0.10, 0.15, 0.6, Walls::None, 0.0), (0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP],
-    );
+    assert_found(StairShape::L, &[NARROW, (0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP]);
 }
 
 #[test]
@@ -160,10 +161,8 @@ fn u_stair_flights_are_found_and_measured() {
 /// KNOWN GAPS (run with `--ignored`; each line printed is one flight the detector misses
 /// or mismeasures):
 ///
-/// * riser 0.10 going 0.15 width 0.6 (a straight stair, seeds 2 and 12): a tread in the blind
-///   discs of two stations has no points, and bridging closes the tread below over it
-///   (one riser of 0.20 m for two). On the U stair the same narrow case measures one
-///   going of flight 2 some 3 cm long.
+/// * riser 0.10 going 0.15 width 0.6 on the U stair: one going of flight 2 measures some
+///   3 cm long (its second tread, seen from the landing's and the flight's one station).
 /// * open risers: a straight open stair (0.23/0.35, 1.6 m wide, turned 30°) is found on
 ///   one seed with goings up to 11 cm off and not at all on the other; the flights of an
 ///   open L and U are found, with goings up to 6 cm off (no riser face to place the risers:
@@ -172,9 +171,8 @@ fn u_stair_flights_are_found_and_measured() {
 #[ignore = "known gaps of the stair detector; prints what it misses"]
 fn known_gaps() {
     let mut all = Vec::new();
+    all.extend(sweep(StairShape::U, &[NARROW], false));
     for shape in [StairShape::Straight, StairShape::L, StairShape::U] {
-        let hard = [(0.10, 0.15, 0.6, Walls::None, 0.0)];
-        all.extend(sweep(shape, &hard, false));
         all.extend(sweep(shape, &COMMON[..1], true));
     }
     println!("{}", all.join("\n"));

@@ -118,7 +118,8 @@
 //!   the centre line of their flight, and `landing` at the landing's centre (L, U).
 //! * **Stations**: `bottom` (2 m before the first riser), `top` (1.5 m past the last),
 //!   `landing`, `winders` (on the middle winder), and on each flight one in the middle
-//!   (3–7 treads) or two at a quarter and three quarters (8 or more). A steep flight
+//!   (3–7 treads) or two at a quarter and three quarters (8 or more; on its first and
+//!   last treads when the tread half way between would lie in both blind discs). A steep flight
 //!   (pitch over 45°, whose treads the top station cannot see past the nosings) gets
 //!   instead a `foot_k` station just past its first tread's blind disc (in the landing's
 //!   far corner when it starts from one) and one every few treads from its first, each

@@ -100,6 +100,20 @@ fn foot_station(below: &stair_plan::Step, start: DVec2, dir: DVec2, distance: f6
 /// footprint.
 const STATION_FROM_EDGE_M: f64 = 0.15;
 
+/// The treads of a flight's two stations: a quarter and three quarters up, or, when the
+/// tread half way between them would lie in both stations' blind discs (a short flight:
+/// the lower one sees the treads above it from `k · going ≥ blind_radius(head − k ·
+/// riser)` on), its first and last treads, so that the lower sees the middle.
+fn two_stations(treads: usize, riser: f64, going: f64) -> Vec<usize> {
+    let (a, b) = (treads / 4, 3 * treads / 4);
+    let half = (b - a) as f64 * 0.5;
+    if half * going >= blind_radius(SCANNER_HEAD_M - half * riser) {
+        vec![a, b]
+    } else {
+        vec![0, treads.saturating_sub(1)]
+    }
+}
+
 /// The laid-out stair case.
 pub(crate) struct StairCase {
     pub solids: Vec<Solid>,
@@ -245,7 +259,7 @@ pub(crate) fn build(spec: &StairSpec) -> Result<StairCase> {
             let (nearest, stride) = steep_view(riser, going);
             (0..treads.saturating_sub(nearest)).step_by(stride).collect()
         } else if treads >= TWO_STATION_TREADS {
-            vec![treads / 4, 3 * treads / 4]
+            two_stations(treads, riser, going)
         } else if treads >= ONE_STATION_TREADS {
             vec![treads / 2]
         } else {
