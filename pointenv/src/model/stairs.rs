@@ -1,10 +1,18 @@
 //! Stair detection: chains of level regions, each one riser above the last.
 //!
 //! Two level regions meeting on the plan with a jump in height between them are joined by
-//! a riser, pointing from the lower to the upper. A stair is a chain of such risers, all in
-//! one direction, from a floor (or landing) through tread-sized regions to another floor:
-//! a desk or a low table beside a floor is no stair, as no chain goes on from its top to
-//! a surface one can walk away on.
+//! a riser, pointing from the lower to the upper. A stair is a chain of such risers, each
+//! turned by at most a winder's turn from the one before, from a floor (or landing)
+//! through treads to another floor: a desk or a low table beside a floor is no stair, as
+//! no chain goes on from its top to a surface one can walk away on. A tread is shallow
+//! along the flight, or (a winder, wide at its outer end) lies between two risers whose
+//! contacts are a tread's depth apart; a landing is neither, so an L or U stair is two
+//! stairs, a stair turning through winders one.
+//!
+//! Each straight run of the chain is measured in one direction (its risers' faces), each
+//! winder riser in its own; goings are taken on the walking line: a straight flight's
+//! centre line, a turning stair's line 0.5 m from the inner end of each nosing (see
+//! `WALKING_LINE_FROM_INNER_M` for what the codes say).
 
 use glam::{DVec2, DVec3};
 
