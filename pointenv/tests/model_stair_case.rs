@@ -31,10 +31,33 @@ fn matching<'a>(m: &'a EnvironmentModel, f: &FlightTruth) -> Option<&'a Stair> {
     })
 }
 
+/// A winder stair is one stair to the detector (its chain of treads turns through the
+/// winders): the whole of it as one flight, each tread's going on the walking line.
+fn whole(t: &BuildingTruth) -> Option<FlightTruth> {
+    let first = t.stair.flights.first()?;
+    let goings = t.stair.treads.iter().map(|tr| tr.going).collect::<Option<Vec<f64>>>()?;
+    Some(FlightTruth {
+        first_riser: 0,
+        riser_heights: t.stair.riser_heights.clone(),
+        goings,
+        treads: (0..t.stair.treads.len()).collect(),
+        ..first.clone()
+    })
+}
+
+/// The flights the detector should find: the truth's, or a winder stair whole.
+fn flights(t: &BuildingTruth) -> Vec<FlightTruth> {
+    if t.stair.shape == Some(StairShape::Winder) {
+        whole(t).into_iter().collect()
+    } else {
+        t.stair.flights.clone()
+    }
+}
+
 /// What is wrong with the detection of each flight (empty: all found and measured).
 fn flight_errors(m: &EnvironmentModel, t: &BuildingTruth) -> Vec<String> {
     let mut errors = Vec::new();
-    for (k, f) in t.stair.flights.iter().enumerate() {
+    for (k, f) in flights(t).iter().enumerate() {
         let Some(s) = matching(m, f) else {
             let found: Vec<_> = m
                 .stairs()
@@ -105,6 +128,14 @@ const COMMON: [Case; 3] = [
     (0.19, 0.26, 0.9, Walls::None, 12.5),
 ];
 
+/// A ship's ladder: riser 0.23, going 0.15 (57° pitch), scanned from a station at each
+/// flight's foot and one every few treads on it (see `pointenv::synth` stair stations).
+const STEEP: Case = (0.23, 0.15, 0.8, Walls::Both, 200.0);
+
+/// A shallow narrow stair, riser 0.10, going 0.15, 0.6 m wide: a short flight, whose two
+/// stations stand on its first and last treads so that no tread lies in both blind discs.
+const NARROW: Case = (0.10, 0.15, 0.6, Walls::None, 0.0);
+
 fn assert_found(shape: StairShape, extra: &[Case]) {
     let mut cases = COMMON.to_vec();
     cases.extend_from_slice(extra);
@@ -114,65 +145,54 @@ fn assert_found(shape: StairShape, extra: &[Case]) {
 
 #[test]
 fn straight_flights_are_found_and_measured() {
-    assert_found(StairShape::Straight, &[(0.10, 0.35, 1.2, Walls::Right, -135.0)]);
+    assert_found(StairShape::Straight, &[(0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP, NARROW]);
 }
 
 #[test]
 fn l_stair_flights_are_found_and_measured() {
-    assert_found(StairShape::L, &[(0.10, 0.15, 0.6, Walls::None, 0.0)]);
+    assert_found(StairShape::L, &[NARROW, (0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP]);
 }
 
 #[test]
 fn u_stair_flights_are_found_and_measured() {
-    assert_found(StairShape::U, &[]);
+    assert_found(StairShape::U, &[(0.10, 0.35, 1.2, Walls::Right, -135.0), STEEP]);
 }
 
 /// KNOWN GAPS (run with `--ignored`; each line printed is one flight the detector misses
 /// or mismeasures):
 ///
-/// * riser 0.23 with going 0.15 (57° pitch, a ship's ladder): no flight is found on any
-///   shape. From the top station the nosings hide the treads below (the sight line is
-///   flatter than the pitch), from below one sees risers; only the stations on the flight
-///   see treads, and the tread under each is in its blind disc.
-/// * riser 0.10 going 0.15 width 0.6 (a straight stair, seed 11): a tread in the blind
-///   discs of two stations has no points, and bridging closes the tread below over it
-///   (one riser of 0.20 m for two). On the U stair the same narrow case measures one
-///   going of flight 2 some 3 cm long.
-/// * riser 0.10 going 0.35 width 1.2, L and U turned by −135° (seed 4): flight 1 is
-///   missed (its last tread, in the blind discs of the landing's and the flight's
-///   stations, is too sparse).
-/// * winders: no stair at all. `follow` (model/stairs.rs) only chains risers within 30°
-///   of the first; flight 1 ends on a winder (tread-sized, not a floor or landing), the
-///   chain turns and is dropped, and neither straight flight ends on a non-tread.
-/// * open risers: a straight open stair is not found; the flights of an open L are, but
-///   with goings up to 4 cm off (no riser face to place the risers: the 4 cm tread slab
-///   edges stand in for it).
+/// * riser 0.10 going 0.15 width 0.6 on the U stair: one going of flight 2 measures some
+///   3 cm long (its second tread, seen from the landing's and the flight's one station).
+/// * open risers: a straight open stair (0.23/0.35, 1.6 m wide, turned 30°) is found on
+///   one seed with goings up to 11 cm off and not at all on the other; the flights of an
+///   open L and U are found, with goings up to 6 cm off (no riser face to place the risers:
+///   the 4 cm tread slab edges stand in for it), and flight 2 of the U is missed on seed 11.
 #[test]
 #[ignore = "known gaps of the stair detector; prints what it misses"]
 fn known_gaps() {
     let mut all = Vec::new();
+    all.extend(sweep(StairShape::U, &[NARROW], false));
     for shape in [StairShape::Straight, StairShape::L, StairShape::U] {
-        let hard = [
-            (0.23, 0.15, 0.8, Walls::Both, 200.0),
-            (0.10, 0.15, 0.6, Walls::None, 0.0),
-            (0.10, 0.35, 1.2, Walls::Right, -135.0),
-        ];
-        all.extend(sweep(shape, &hard, false));
         all.extend(sweep(shape, &COMMON[..1], true));
     }
-    all.extend(sweep(StairShape::Winder, &COMMON, false));
     println!("{}", all.join("\n"));
 }
 
 #[test]
-fn a_winder_stair_has_no_stair_and_no_panic() {
-    // See `known_gaps`: what the detector does today on winders, so that a change shows.
+fn winder_stairs_are_found_whole_and_measured_on_the_walking_line() {
+    assert_found(StairShape::Winder, &[]);
+}
+
+#[test]
+fn a_winder_stair_turns_a_quarter() {
     let spec =
         StairSpec { risers: Some(12), ..StairSpec::new(StairShape::Winder, 0.17, 0.27, 1.0) };
     let (m, t) = scanned(spec, 1);
-    assert_eq!(t.stair.flights.len(), 2);
-    for s in m.stairs() {
-        assert_eq!(s.riser_heights_m.len(), s.treads.len() + 1);
-    }
-    assert!(t.stair.flights.iter().all(|f| matching(&m, f).is_none()), "{:?}", m.stairs());
+    let whole = whole(&t).expect("winder goings");
+    let s = matching(&m, &whole).expect("the winder stair");
+    assert_eq!(s.directions.len(), s.risers());
+    assert_eq!(s.walking_line.len(), s.risers());
+    // A left quarter turn (the spec's default turn), within a few degrees.
+    assert!((s.turn_deg() - 90.0).abs() < 3.0, "{}", s.turn_deg());
+    assert!((s.walking_line_offset_m - 0.5).abs() < 0.02, "{}", s.walking_line_offset_m);
 }
