@@ -1014,15 +1014,15 @@ impl Walker {
         let mut unreachable: Option<(DVec3, f64)> = None;
         // the first foothold refused because the sole does not fit there
         let mut off_edge: Option<DVec3> = None;
+        // On a flight the feet stay square to the treads; the turn toward the target waits
+        // for the landing (or, on winders, comes with the risers' bearing).
+        let square = self.flight_turn(surface, state, options);
+        let wanted_turn = self.wanted_turn(state, reach_target, options);
         // A corner sharper than θ_turn^max cannot be turned in one step: the walker shortens
         // the step by θ_turn^max / θ_wanted (never below the shortest step scale), so the
         // next steps turn on a smaller radius (r = stride / (2 sin(θ/2))) instead of
         // overshooting the corner: on a switchback landing a full stride lands off it.
-        let wanted = if self.flight_turn(surface, state, options).is_some() {
-            0.0
-        } else {
-            self.wanted_turn(state, reach_target, options).abs()
-        };
+        let wanted = if square.is_some() { 0.0 } else { wanted_turn.abs() };
         let shortest = options.step_scales.iter().copied().fold(f64::INFINITY, f64::min);
         let corner_cap = if wanted > options.max_turn {
             (options.max_turn / wanted).max(shortest)
@@ -1035,14 +1035,10 @@ impl Walker {
             scales.extend(PIVOT_SCALES.iter().filter(|&&p| p < shortest));
         }
         scales.dedup();
-        // The turn toward the reach target first; where no step length of it finds ground
-        // (a landing that turns, winders, a narrow stair's open side), half that turn, then
-        // straight on: the next step turns the rest.
-        let wanted_turn = self.wanted_turn(state, reach_target, options);
+        // The turn toward the reach target (squared to the flight) first; where no step
+        // length of it finds ground (a landing that turns, winders, a narrow stair's open
+        // side), half that turn, then straight on: the next step turns the rest.
         let toward = wanted_turn.clamp(-options.max_turn, options.max_turn);
-        // On a flight the feet stay square to the treads; the turn toward the target waits
-        // for the landing (or, on winders, comes with the risers' bearing).
-        let square = self.flight_turn(surface, state, options);
         let turn = square.map_or(toward, |t| t.clamp(-options.max_turn, options.max_turn));
         let mut turns = vec![turn];
         if turn.abs() > FALLBACK_TURN_MIN {

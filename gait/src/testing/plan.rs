@@ -138,7 +138,7 @@ impl PlanSurface {
         let end1 = (n1 - 1) as f64 * going;
         let inner = |f: &Frame, along: f64| f.at(along, side * hw);
         let mut line = vec![(inner(&f1, -1.5), f1.u.perp() * -side)];
-        let (f2, z2, start2) = match shape {
+        let (f2, z2) = match shape {
             StairShape::Straight => {
                 treads.push(f1.rect(end1, end1 + RUN_OUT, -hw, hw, n1 as f64 * riser));
                 let top = inner(&f1, end1 + 1.5);
@@ -154,10 +154,10 @@ impl PlanSurface {
                 if shape == StairShape::L {
                     treads.push(f1.rect(end1, end1 + width, -hw, hw, z));
                     line.push((corner, f1.u - side * f1.u.perp()));
-                    (f2, z + riser, 0.0)
+                    (f2, z + riser)
                 } else {
                     // Three winders: sectors of 30° about the newel (the inner corner).
-                    let far = [f1.at(end1 + width, -side * hw)];
+                    let far = f1.at(end1 + width, -side * hw);
                     let dir0 = -f1.u.perp() * side; // along the riser at the square's start
                     for i in 0..3 {
                         let (a0, a1) = (i as f64 * 30f64, (i + 1) as f64 * 30f64);
@@ -171,7 +171,7 @@ impl PlanSurface {
                         let hit = |d: DVec2| square_exit(corner, d, width);
                         let mut poly = vec![corner, hit(rot(a0))];
                         if a0 < 45.0 && a1 > 45.0 {
-                            poly.push(far[0]);
+                            poly.push(far);
                         }
                         poly.push(hit(rot(a1)));
                         if side < 0.0 {
@@ -180,7 +180,7 @@ impl PlanSurface {
                         treads.push(Tread { polygon: poly, z: z + i as f64 * riser });
                     }
                     line.push((corner, f1.u - side * f1.u.perp()));
-                    (f2, z + 3.0 * riser, 0.0)
+                    (f2, z + 3.0 * riser)
                 }
             }
             StairShape::U => {
@@ -197,16 +197,16 @@ impl PlanSurface {
                 let c2 = f1.at(end1, side * (hw + gap));
                 line.push((c1, f1.u - side * f1.u.perp()));
                 line.push((c2, f1.u + side * f1.u.perp()));
-                (f2, z + riser, 0.0)
+                (f2, z + riser)
             }
         };
-        // Flight 2: its first riser at `start2` along f2, from the landing (or last winder).
+        // Flight 2: its first riser at f2's origin, from the landing (or the last winder).
         let n2 = risers[1].max(1);
         for k in 1..n2 {
-            let (a0, a1) = (start2 + (k - 1) as f64 * going, start2 + k as f64 * going);
+            let (a0, a1) = ((k - 1) as f64 * going, k as f64 * going);
             treads.push(f2.rect(a0, a1, -hw, hw, z2 + (k - 1) as f64 * riser));
         }
-        let end2 = start2 + (n2 - 1) as f64 * going;
+        let end2 = (n2 - 1) as f64 * going;
         treads.push(f2.rect(end2, end2 + RUN_OUT, -hw, hw, z2 + (n2 - 1) as f64 * riser));
         // The inner edge of flight 2 is on its `side` too for L and winders; U keeps turning
         // the same way, so its inner edge is on the same side of f2 as well.
