@@ -11,9 +11,8 @@
 //!   the heel over the nosing below going up a going shorter than the foot, the toes over
 //!   the nosing ahead going down; anywhere else, and for any drop beyond the profile's
 //!   largest step, it is a foot beside an edge and refused;
-//! - **unknown**: no surface at all under it: on the sole's outline an open side with
-//!   nothing seen below (refused, as a foot beside an edge); inside the outline one such
-//!   sample is tolerated, as scans have holes.
+//! - **unknown**: no surface at all under it (a scan's hole; an open side in a scan has
+//!   the floor below it, a drop): two such samples are tolerated.
 
 use glam::{DVec2, DVec3};
 use pointenv::WalkSurface;
@@ -24,9 +23,8 @@ pub const ON_SURFACE_M: f64 = 0.015;
 /// Foot breadth as a share of stature: 0.055 (Drillis & Contini 1966, body segment
 /// lengths as fractions of height); half of it either side of the foot's axis.
 pub const FOOT_BREADTH_PER_STATURE: f64 = 0.055;
-/// Samples inside the sole's outline with no surface under them that a sole may have:
-/// scans have holes.
-const UNKNOWN_ALLOWED: usize = 1;
+/// Samples with no surface under them that a sole may have (of 13): scans have holes.
+const UNKNOWN_ALLOWED: usize = 2;
 /// Share of the foot's length, from the heel, that may overhang the nosing below going up.
 const HEEL_ZONE: f64 = 0.45;
 /// Share of the foot's length, from the heel, beyond which the forefoot may overhang going
@@ -119,8 +117,8 @@ pub fn sole_count(
                         count.off += 1;
                     }
                 }
-                // nothing under the sole's outline is an open edge; inside it, a scan's hole
-                None if across != 0.0 || along == 0.0 || along == 1.0 => count.off += 1,
+                // nothing seen under it at all: a scan's hole (an open side has the floor
+                // below it in a scan, which is a drop, above)
                 None => count.unknown += 1,
             }
         }
@@ -221,11 +219,19 @@ mod tests {
 
     #[test]
     fn a_foot_beside_an_open_side_does_not_fit() {
-        let floor = ProfileSurface::flat(); // 1.5 m either side of y = 0, nothing beyond
-        let level = Footing { target_z: 0.0, rise: 0.0, max_step: 0.27, grade: 0.0 };
-        let c = sole_count(&floor, DVec2::new(0.0, 1.48), DVec2::X, SOLE, &level);
+        // a floor 0.3 m above the ground, 1.5 m either side of y = 0, for x from 0 to 3 m
+        let floor = crate::testing::PlanSurface::stair(
+            crate::testing::StairShape::Straight,
+            0.3,
+            0.3,
+            [1, 1],
+            3.0,
+            crate::testing::Turn::Left,
+        );
+        let level = Footing { target_z: 0.3, rise: 0.0, max_step: 0.27, grade: 0.0 };
+        let c = sole_count(&floor, DVec2::new(1.0, 1.48), DVec2::X, SOLE, &level);
         assert!(c.off > 0 && !c.fits(), "{c:?}");
-        let h = fitting_heel(&floor, DVec3::new(0.0, 1.49, 0.0), DVec2::X, SOLE, &level);
+        let h = fitting_heel(&floor, DVec3::new(1.0, 1.49, 0.3), DVec2::X, SOLE, &level);
         // the outer rows (0.8 of the half breadth) on the floor
         assert!(h.is_some_and(|h| h.y + 0.8 * SOLE.half_width <= 1.5), "{h:?}");
     }

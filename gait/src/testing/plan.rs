@@ -1,8 +1,8 @@
 //! Exact analytic stairs in plan: level treads as convex polygons, for straight, L-shaped
 //! (quarter landing), U-shaped (half landing) and winder stairs of any riser, going and
-//! width, turning left or right, in any direction. Outside the polygons there is nothing
-//! to stand on: every side is open (a drop), so a foot beside a tread is a foot off the
-//! stair.
+//! width, turning left or right, in any direction. Every side is open: outside the
+//! polygons lies the ground (z = 0, [`PlanSurface::ground`]), seen as a scan sees the floor
+//! beside a stair but offered to no foothold, so a foot beside a tread is over a drop.
 //!
 //! ```
 //! use gait::testing::{PlanSurface, StairShape, Turn};
@@ -84,6 +84,9 @@ pub struct PlanSurface {
     pub width: f64,
     /// Riser height, m.
     pub riser: f64,
+    /// The ground under every open side, m (`None`: nothing below the treads): what a
+    /// scan sees beside a stair, so that a foot beside a tread is over a drop.
+    pub ground: Option<f64>,
 }
 
 /// A frame in plan: origin and unit direction (along the flight); `left` is its perp.
@@ -143,7 +146,14 @@ impl PlanSurface {
                 treads.push(f1.rect(end1, end1 + RUN_OUT, -hw, hw, n1 as f64 * riser));
                 let top = inner(&f1, end1 + 1.5);
                 line.push((top, f1.u.perp() * -side));
-                return PlanSurface { treads, spacing: 0.02, inner_line: line, width, riser };
+                return PlanSurface {
+                    treads,
+                    spacing: 0.02,
+                    inner_line: line,
+                    width,
+                    riser,
+                    ground: Some(0.0),
+                };
             }
             StairShape::L | StairShape::Winder => {
                 // The turn's square at the end of flight 1; flight 2 leaves it sideways.
@@ -212,7 +222,7 @@ impl PlanSurface {
         // the same way, so its inner edge is on the same side of f2 as well.
         let top = f2.at(end2 + 1.5, side * hw);
         line.push((top, f2.u.perp() * -side));
-        PlanSurface { treads, spacing: 0.02, inner_line: line, width, riser }
+        PlanSurface { treads, spacing: 0.02, inner_line: line, width, riser, ground: Some(0.0) }
     }
 
     /// The walking line `offset` m in from the inner edge (the centre line for
@@ -287,25 +297,35 @@ impl WalkSurface for PlanSurface {
     }
 
     fn support(&self, xy: DVec2, near_z: f64, max_dz: f64) -> Option<Support> {
-        let (k, t) = self.tread_at(xy, near_z)?;
-        ((t.z - near_z).abs() <= max_dz).then_some(Support {
-            z: t.z,
+        // the ground lies where no tread is (a tread hides the ground under it)
+        let tread = self.tread_at(xy, near_z).map(|(k, t)| (k, t.z));
+        let (k, z) = tread.or_else(|| self.ground.map(|z| (self.treads.len(), z)))?;
+        ((z - near_z).abs() <= max_dz).then_some(Support {
+            z,
             region: k as RegionId,
             bridged: false,
         })
     }
 
     fn support_below(&self, p: DVec3, tolerance: f64) -> Option<Support> {
-        self.treads
+        let tread = self
+            .treads
             .iter()
             .enumerate()
             .filter(|(_, t)| t.z <= p.z + tolerance && t.contains(p.truncate()))
             .max_by(|a, b| a.1.z.total_cmp(&b.1.z))
-            .map(|(k, t)| Support { z: t.z, region: k as RegionId, bridged: false })
+            .map(|(k, t)| Support { z: t.z, region: k as RegionId, bridged: false });
+        let open = !self.treads.iter().any(|t| t.contains(p.truncate()));
+        let ground = self.ground.filter(|&z| open && z <= p.z + tolerance).map(|z| Support {
+            z,
+            region: self.treads.len() as RegionId,
+            bridged: false,
+        });
+        tread.or(ground)
     }
 
     fn region_count(&self) -> usize {
-        self.treads.len()
+        self.treads.len() + usize::from(self.ground.is_some())
     }
 
     fn surface_samples(&self, _spacing: f64) -> Vec<SurfaceSample> {
