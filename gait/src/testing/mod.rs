@@ -129,6 +129,23 @@ impl ProfileSurface {
     }
 }
 
+/// Region hits from per-region (count, sum of points), the region's index its id: the
+/// regions with points, most points first (as `WalkSurface::regions_in_cylinder` orders).
+fn region_hits(acc: Vec<(usize, DVec3)>) -> Vec<RegionHit> {
+    let mut hits: Vec<RegionHit> = acc
+        .into_iter()
+        .enumerate()
+        .filter(|(_, (n, _))| *n > 0)
+        .map(|(k, (n, sum))| RegionHit {
+            region: k as RegionId,
+            count: n,
+            centroid: sum / n as f64,
+        })
+        .collect();
+    hits.sort_by(|a, b| b.count.cmp(&a.count).then(a.region.cmp(&b.region)));
+    hits
+}
+
 impl WalkSurface for ProfileSurface {
     fn regions_in_cylinder(&self, c: &Cylinder) -> Vec<RegionHit> {
         if !(c.centre.is_finite() && c.radius.is_finite()) {
@@ -159,18 +176,7 @@ impl WalkSurface for ProfileSurface {
                 }
             }
         }
-        let mut hits: Vec<RegionHit> = acc
-            .into_iter()
-            .enumerate()
-            .filter(|(_, (n, _))| *n > 0)
-            .map(|(k, (n, sum))| RegionHit {
-                region: k as RegionId,
-                count: n,
-                centroid: sum / n as f64,
-            })
-            .collect();
-        hits.sort_by(|a, b| b.count.cmp(&a.count).then(a.region.cmp(&b.region)));
-        hits
+        region_hits(acc)
     }
 
     fn support(&self, xy: DVec2, near_z: f64, max_dz: f64) -> Option<Support> {

@@ -17,6 +17,8 @@
 use glam::{DVec2, DVec3};
 use pointenv::{Cylinder, RegionHit, RegionId, Support, SurfaceSample, WalkSurface};
 
+use super::region_hits;
+
 /// Depth of the floor before the first riser and after the last (m).
 const RUN_OUT: f64 = 3.0;
 
@@ -282,18 +284,7 @@ impl WalkSurface for PlanSurface {
                 }
             }
         }
-        let mut hits: Vec<RegionHit> = acc
-            .into_iter()
-            .enumerate()
-            .filter(|(_, (n, _))| *n > 0)
-            .map(|(k, (n, sum))| RegionHit {
-                region: k as RegionId,
-                count: n,
-                centroid: sum / n as f64,
-            })
-            .collect();
-        hits.sort_by(|a, b| b.count.cmp(&a.count).then(a.region.cmp(&b.region)));
-        hits
+        region_hits(acc)
     }
 
     fn support(&self, xy: DVec2, near_z: f64, max_dz: f64) -> Option<Support> {
