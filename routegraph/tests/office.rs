@@ -143,8 +143,11 @@ proptest! {
                 let s = o.model.support(q.truncate(), q.z, 0.02);
                 prop_assert!(s.is_some_and(|s| (s.z - q.z).abs() < 0.02), "{q} off the surfaces");
             }
+            // no step beyond the profile's own (its step plus the scan tolerance)
+            let walker = Profile::adult();
             for &e in &p.route.edges {
-                prop_assert!(o.graph.edges()[e as usize].step_m <= 0.21);
+                let step = o.graph.edges()[e as usize].step_m;
+                prop_assert!(step <= walker.max_step_m + walker.height_tolerance_m, "{step}");
             }
         }
     }
