@@ -133,6 +133,11 @@ pub(crate) fn clearance(
 /// A height change larger than this between stance and landing makes a stair step, m.
 pub const STAIR_RISE: f64 = RISER_MIN;
 
+/// The shallowest tread a stair can have, m: below every building code's least going (the
+/// Japanese Building Standard Law's 15 cm for some private stairs, Order Art. 23; ADA
+/// §504.2 asks 280 mm); two edges closer than this are one ragged scanned nosing.
+pub const MIN_TREAD: f64 = 0.12;
+
 /// Lateral offsets of the lines along which [`flight_turn`] finds a riser's bearing, m:
 /// ±12 cm about the foot's line, inside the narrowest stair (0.6 m) with its feet; five
 /// lines, so that a scanned nosing's ragged 2 cm columns average out.
@@ -164,7 +169,7 @@ pub fn flight_turn(
     let first = |lateral: f64| {
         let o = (origin.truncate() + lateral * dir.perp()).extend(origin.z);
         let mut p = crate::terrain::scan(surface, o, dir, reach, max_step);
-        p.drop_notches(0.12);
+        p.drop_notches(MIN_TREAD);
         p.risers.first().copied()
     };
     let mid = first(0.0)?;
@@ -183,7 +188,7 @@ pub fn flight_turn(
     // the riser's edge on each line, fitted by least squares: distance = a + b·lateral
     let mut pts = Vec::with_capacity(BEARING_LINES.len());
     for &l in &BEARING_LINES {
-        let r = first(l)?;
+        let r = if l == 0.0 { mid } else { first(l)? };
         if (r.rise() - mid.rise()).abs() >= RISER_MIN {
             return None;
         }

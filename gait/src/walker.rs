@@ -24,7 +24,7 @@ use crate::source::{GaitSource, Speed};
 use crate::stair_posture::stair_posture;
 use crate::stairs::{
     clearance, heel_on_tread, riser_in_reach, slope_step_scale, swing_ground, toe_clear_of,
-    HEEL_MARGIN, LEVEL_GRADE, MIN_APPROACH_STEP, REACH_SLACK, STAIR_RISE,
+    HEEL_MARGIN, LEVEL_GRADE, MIN_APPROACH_STEP, MIN_TREAD, REACH_SLACK, STAIR_RISE,
 };
 use crate::terrain::{self, RISER_MIN};
 
@@ -108,11 +108,6 @@ pub struct WalkOptions {
     /// over a stair, m.
     pub stair_clearance_m: f64,
 }
-
-/// The shallowest tread a stair can have, m: below every building code's least going (the
-/// Japanese Building Standard Law's 15 cm for some private stairs, Order Art. 23; ADA
-/// §504.2 asks 280 mm); two edges closer than this are one ragged scanned nosing.
-const MIN_TREAD: f64 = 0.12;
 
 /// Step lengths (shares of the stride) tried last in a corner sharper than θ_turn^max: a
 /// turn nearly on the spot, as people turn on a half landing (a 180° turn at 40° a step
@@ -1049,6 +1044,7 @@ impl Walker {
         }
         let first_turn = turns[0];
         let mut blocked = None;
+        let sole = self.sole(state.swing);
         // each turn at each step length; last, in a sharp corner, each turn as a pivot (the
         // feet side by side)
         let tries = turns
@@ -1082,7 +1078,7 @@ impl Walker {
                 grade: search.landing_grade,
             };
             let dir = DVec2::from_angle(search.heading);
-            match fitting_heel(surface, hit.target, dir, self.sole(state.swing), &footing) {
+            match fitting_heel(surface, hit.target, dir, sole, &footing) {
                 Some(heel) => hit.target = heel,
                 None => {
                     off_edge.get_or_insert(hit.target);
@@ -1095,7 +1091,6 @@ impl Walker {
             // The foot lands turned by the keyframes' toe-out, not along the heading: check
             // the sole where F_t puts it, and if it no longer fits, fit it along the foot
             // and solve once more.
-            let sole = self.sole(state.swing);
             let landed = |pose: &Pose| {
                 let p = leg_points_of(sk, pose, state.swing);
                 (p.heel, DVec2::from_angle(p.yaw()))

@@ -777,15 +777,7 @@ pub(crate) fn build(spec: &OfficeSpec) -> Result<Office> {
         .iter()
         .map(|&(name, z, ceiling_z)| FloorTruth { name: name.to_string(), z, ceiling_z })
         .collect();
-    let stations: Vec<StationTruth> = b
-        .stations
-        .iter()
-        .map(|s| StationTruth {
-            name: s.name.clone(),
-            position: s.position.to_array(),
-            floor_z: s.position.z - SCANNER_HEAD_M,
-        })
-        .collect();
+    let stations: Vec<StationTruth> = b.stations.iter().map(StationTruth::from).collect();
     let truth = BuildingTruth {
         spec: BuildingSpec::Office(spec.clone()),
         bounds_min: [0.0, 0.0, -slab],

@@ -405,14 +405,7 @@ fn truth(
             reason: "lays out no solid".to_string(),
         });
     }
-    let stations = stations
-        .iter()
-        .map(|s| StationTruth {
-            name: s.name.clone(),
-            position: s.position.to_array(),
-            floor_z: s.position.z - SCANNER_HEAD_M,
-        })
-        .collect();
+    let stations = stations.iter().map(StationTruth::from).collect();
     Ok(BuildingTruth {
         spec: BuildingSpec::StairCase(spec.clone()),
         bounds_min: bmin.to_array(),

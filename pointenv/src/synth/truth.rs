@@ -297,6 +297,16 @@ pub struct StationTruth {
     pub floor_z: f64,
 }
 
+impl From<&super::scanner::Station> for StationTruth {
+    fn from(s: &super::scanner::Station) -> Self {
+        StationTruth {
+            name: s.name.clone(),
+            position: s.position.to_array(),
+            floor_z: s.position.z - super::scanner::SCANNER_HEAD_M,
+        }
+    }
+}
+
 /// Everything known about a synthetic building.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BuildingTruth {

@@ -14,8 +14,9 @@ use glam::DVec3;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use evaluate::EvaluateArgs;
-use scanwalk::dhm::{self, Body, Sex};
-use scanwalk::gait::{self, Speed, WalkOptions, Walker};
+use scanwalk::accessibility;
+use scanwalk::dhm::{self, Sex};
+use scanwalk::gait::{Speed, Walker};
 use scanwalk::plan::region_colour;
 use scanwalk::pointenv::io::{
     self, ReadOptions, ScalarField, ScalarValues, Units, UpAxis, WriteOptions,
@@ -86,10 +87,10 @@ enum Command {
         /// Largest turn a step (degrees).
         #[arg(long, default_value_t = 40.0)]
         max_turn_deg: f64,
-        /// Age group, with the stature the largest riser walked (`dhm::capacity`):
-        /// adult, older or child.
-        #[arg(long, default_value = "adult")]
-        age: String,
+        /// Age group: the walker is that group's evaluation profile with this body, and
+        /// with the stature it sets the largest riser walked (`dhm::capacity`).
+        #[arg(long, value_enum, default_value = "adult")]
+        age: AgeArg,
         /// Write the motion as BVH.
         #[arg(long)]
         bvh: Option<PathBuf>,
@@ -265,6 +266,14 @@ enum ShapeArg {
     L,
     U,
     Winder,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum AgeArg {
+    Adult,
+    #[value(alias = "elderly")]
+    Older,
+    Child,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -472,7 +481,7 @@ struct BodyArgs {
     sex: String,
     speed: String,
     max_turn_deg: f64,
-    age: String,
+    age: AgeArg,
 }
 
 fn walk(
@@ -493,18 +502,22 @@ fn walk(
     if !(who.max_turn_deg > 0.0 && who.max_turn_deg <= 180.0) {
         return Err(format!("--max-turn-deg {} must be in (0, 180]", who.max_turn_deg).into());
     }
-    let age = match who.age.to_ascii_lowercase().as_str() {
-        "adult" => dhm::AgeGroup::Adult,
-        "older" | "elderly" => dhm::AgeGroup::Older,
-        "child" => dhm::AgeGroup::Child,
-        other => return Err(format!("unknown age `{other}` (use adult, older or child)").into()),
+    // The walker is its age group's evaluation profile with this body: the route and the
+    // walk then test the one largest riser that profile derives from the body.
+    let preset = match who.age {
+        AgeArg::Adult => accessibility::Profile::adult(),
+        AgeArg::Older => accessibility::Profile::elderly(),
+        AgeArg::Child => accessibility::Profile::child(),
     };
-    let body = Body::new(who.stature, sex, None)?;
-    // One figure for the route and the walk: the body's largest riser, and the route's
-    // tolerance for scan noise on top of it for the walker, as the route graph tests it.
-    let riser = dhm::StepCapacity::of(body.dimensions(), age).max_riser_m;
-    let route_profile = Profile { name: "walker".into(), max_step_m: riser, ..Profile::adult() };
-    let walk_step = riser + route_profile.height_tolerance_m;
+    let walker_profile = accessibility::Profile {
+        stature_m: who.stature,
+        sex,
+        speed,
+        max_turn_deg: who.max_turn_deg,
+        ..preset
+    };
+    let body = walker_profile.body()?;
+    let route_profile = walker_profile.route_profile();
     let (start, goal) = trip.endpoints()?;
     let Building { model, graph, mut seconds, .. } = load(&trip.input.cloud, &trip.input.read)?;
     let t = Instant::now();
@@ -516,17 +529,7 @@ fn walk(
         routegraph::svg::write_plan(path, &model, &graph, route, s0)?;
     }
     let walker = Walker::with_bundled(body, speed)?;
-    let options = WalkOptions {
-        max_turn: who.max_turn_deg.to_radians(),
-        max_step_height: walk_step,
-        comfortable_riser_m: walk_step,
-        stair_pattern: if age == dhm::AgeGroup::Older {
-            gait::StairPattern::StepTo
-        } else {
-            gait::StairPattern::StepOver
-        },
-        ..WalkOptions::default()
-    };
+    let options = walker_profile.walk_options();
     let spinner = stage_spinner("walking");
     let walked = walker.walk(&model, &plan.trajectory.points, &options)?;
     spinner.finish_and_clear();
