@@ -99,8 +99,13 @@ fn walkers_get_the_shallow_stairs_riser_and_tread_violations_whatever_the_walk_d
         let e = run(o, profile, RuleSet::Ada2010, "entrance", "top");
         assert_stair_faults(o, &e);
         if !e.reachable {
-            // The stop names the stair's riser, tread or landing it happened at.
+            // A stop on the stair names the stair's riser, tread or landing it happened at.
+            // (A walker past the stair's top may stop elsewhere: the ramp and platform edges
+            // of issue 12.)
             let stop = e.first_violation().expect("the stop");
+            if stop.location[2] > o.truth.stair.top_z - 0.15 {
+                continue;
+            }
             let element = stop.element.as_deref().unwrap_or_default();
             assert!(element.starts_with("stair 0"), "{}: {stop:#?}", e.profile);
             let reason = e.reason.as_deref().unwrap_or_default();

@@ -56,6 +56,9 @@ pub struct Footing {
     /// Grade of the target surface along the foot (rise over run; 0 on the level): the
     /// sole follows a ramp.
     pub grade: f64,
+    /// The foot may overhang a nosing (heel going up, toes going down) as on a going
+    /// shorter than the foot; `false` where it must rest wholly on its tread.
+    pub overhang: bool,
 }
 
 /// What the samples of a sole found.
@@ -109,8 +112,9 @@ pub fn sole_count(
                 Some(s) => {
                     let drop = z - s.z;
                     let riser = footing.rise.abs() + ON_SURFACE_M;
-                    let may = (footing.rise > 0.0 && along <= HEEL_ZONE)
-                        || (footing.rise < 0.0 && along >= TOE_ZONE);
+                    let may = footing.overhang
+                        && ((footing.rise > 0.0 && along <= HEEL_ZONE)
+                            || (footing.rise < 0.0 && along >= TOE_ZONE));
                     if may && drop <= riser {
                         count.overhang += 1;
                     } else {
@@ -179,7 +183,8 @@ mod tests {
     #[test]
     fn a_foot_on_the_floor_fits_and_one_across_a_riser_does_not() {
         let stair = ProfileSurface::stair(0.17, 0.28, 4);
-        let level = Footing { target_z: 0.0, rise: 0.0, max_step: 0.27, grade: 0.0 };
+        let level =
+            Footing { target_z: 0.0, rise: 0.0, max_step: 0.27, grade: 0.0, overhang: true };
         let c = sole_count(&stair, DVec2::new(-1.0, 0.0), DVec2::X, SOLE, &level);
         assert!(c.fits(), "{c:?}");
         // toes into the first riser at x = 0
@@ -194,11 +199,12 @@ mod tests {
     fn heels_overhang_up_a_short_going_and_toes_down_it() {
         // goings of 0.2 m under a 0.26 m foot
         let stair = ProfileSurface::stair(0.17, 0.2, 4);
-        let up = Footing { target_z: 0.17, rise: 0.17, max_step: 0.27, grade: 0.0 };
+        let up = Footing { target_z: 0.17, rise: 0.17, max_step: 0.27, grade: 0.0, overhang: true };
         // forefoot on tread 1 (x 0–0.2), heel over the floor
         let c = sole_count(&stair, DVec2::new(-0.07, 0.0), DVec2::X, SOLE, &up);
         assert!(c.fits() && c.overhang > 0, "{c:?}");
-        let down = Footing { target_z: 0.17, rise: -0.17, max_step: 0.27, grade: 0.0 };
+        let down =
+            Footing { target_z: 0.17, rise: -0.17, max_step: 0.27, grade: 0.0, overhang: true };
         // heel on tread 1, toes over the floor below, walking -X
         let c = sole_count(&stair, DVec2::new(0.17, 0.0), -DVec2::X, SOLE, &down);
         assert!(c.fits() && c.overhang > 0, "{c:?}");
@@ -211,7 +217,7 @@ mod tests {
     fn a_sole_follows_a_ramp() {
         let ramp = ProfileSurface::ramp(1.0 / 8.0, 0.5);
         let z = 0.125; // heel at x = 1
-        let flat = Footing { target_z: z, rise: 0.0, max_step: 0.27, grade: 0.0 };
+        let flat = Footing { target_z: z, rise: 0.0, max_step: 0.27, grade: 0.0, overhang: true };
         let along = Footing { grade: 1.0 / 8.0, ..flat };
         assert!(!sole_count(&ramp, DVec2::new(1.0, 0.0), DVec2::X, SOLE, &flat).fits());
         assert!(sole_count(&ramp, DVec2::new(1.0, 0.0), DVec2::X, SOLE, &along).fits());
@@ -228,7 +234,8 @@ mod tests {
             3.0,
             crate::testing::Turn::Left,
         );
-        let level = Footing { target_z: 0.3, rise: 0.0, max_step: 0.27, grade: 0.0 };
+        let level =
+            Footing { target_z: 0.3, rise: 0.0, max_step: 0.27, grade: 0.0, overhang: true };
         let c = sole_count(&floor, DVec2::new(1.0, 1.48), DVec2::X, SOLE, &level);
         assert!(c.off > 0 && !c.fits(), "{c:?}");
         let h = fitting_heel(&floor, DVec3::new(1.0, 1.49, 0.3), DVec2::X, SOLE, &level);

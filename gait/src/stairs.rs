@@ -153,12 +153,33 @@ const BEARING_FIT_M: f64 = 0.02;
 /// landing (ADA 504.6 and the codes ask a landing as deep as the stair is wide).
 pub const LANDING_MIN_DEPTH: f64 = 0.6;
 
-/// On a flight: the turn (radians, left positive) that squares the walking direction
-/// `dir` to the next riser ahead of `origin` (within `reach` m), when that riser leads onto
-/// a tread rather than a landing: 0 for a riser already square (within [`BEARING_MIN`]);
-/// `None` on the level, before a landing or where the riser is not one straight edge across
-/// the foot's way. People keep their feet square to the treads of a flight and turn on
-/// landings; on winders the risers' bearing turns the walker with the stair.
+/// What lies ahead of a foot, as [`flight_ahead`] sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Ahead {
+    /// No riser within reach.
+    Level,
+    /// A riser onto a landing (or a floor): the walker turns there freely.
+    Landing,
+    /// A riser onto a tread of a flight, with the turn (radians, left positive) that
+    /// squares the walking direction to it (0 for a riser already square within
+    /// [`BEARING_MIN`]), or `None` where the riser is not one straight edge across the
+    /// foot's way.
+    Flight(Option<f64>),
+}
+
+impl Ahead {
+    /// The turn that squares the feet to a flight's riser, if there is one.
+    pub fn square_turn(self) -> Option<f64> {
+        match self {
+            Ahead::Flight(turn) => turn,
+            Ahead::Level | Ahead::Landing => None,
+        }
+    }
+}
+
+/// The turn that squares the walking direction `dir` to the next riser ahead of `origin`
+/// (within `reach` m), when that riser leads onto a tread rather than a landing: see
+/// [`flight_ahead`].
 pub fn flight_turn(
     surface: &dyn WalkSurface,
     origin: DVec3,
@@ -166,13 +187,26 @@ pub fn flight_turn(
     reach: f64,
     max_step: f64,
 ) -> Option<f64> {
+    flight_ahead(surface, origin, dir, reach, max_step).square_turn()
+}
+
+/// What the next riser ahead of `origin` along `dir` (within `reach` m) leads onto, and on
+/// a flight the riser's bearing. People keep their feet square to the treads of a flight
+/// and turn on landings; on winders the risers' bearing turns the walker with the stair.
+pub fn flight_ahead(
+    surface: &dyn WalkSurface,
+    origin: DVec3,
+    dir: DVec2,
+    reach: f64,
+    max_step: f64,
+) -> Ahead {
     let first = |lateral: f64| {
         let o = (origin.truncate() + lateral * dir.perp()).extend(origin.z);
         let mut p = crate::terrain::scan(surface, o, dir, reach, max_step);
         p.drop_notches(MIN_TREAD);
         p.risers.first().copied()
     };
-    let mid = first(0.0)?;
+    let Some(mid) = first(0.0) else { return Ahead::Level };
     let tread = crate::terrain::scan(
         surface,
         (origin.truncate() + (mid.distance + 0.02) * dir).extend(mid.to),
@@ -181,17 +215,19 @@ pub fn flight_turn(
         max_step,
     );
     // a landing beyond: free turns (no riser within a landing's depth)
-    let next = tread.risers.iter().find(|r| r.distance > 0.1)?;
+    let Some(next) = tread.risers.iter().find(|r| r.distance > 0.1) else {
+        return Ahead::Landing;
+    };
     if next.distance >= LANDING_MIN_DEPTH {
-        return None;
+        return Ahead::Landing;
     }
     // the riser's edge on each line, fitted by least squares: distance = a + b·lateral
     let mut pts = Vec::with_capacity(BEARING_LINES.len());
     for &l in &BEARING_LINES {
-        let r = if l == 0.0 { mid } else { first(l)? };
-        if (r.rise() - mid.rise()).abs() >= RISER_MIN {
-            return None;
-        }
+        let r = if l == 0.0 { Some(mid) } else { first(l) };
+        let Some(r) = r.filter(|r| (r.rise() - mid.rise()).abs() < RISER_MIN) else {
+            return Ahead::Flight(None);
+        };
         pts.push((l, r.distance));
     }
     let n = pts.len() as f64;
@@ -200,8 +236,8 @@ pub fn flight_turn(
     let b = pts.iter().map(|p| (p.0 - ml) * (p.1 - md)).sum::<f64>() / sll;
     let worst = pts.iter().map(|p| (p.1 - md - b * (p.0 - ml)).abs()).fold(0.0, f64::max);
     if worst > BEARING_FIT_M {
-        return None;
+        return Ahead::Flight(None);
     }
     let bearing = -b.atan();
-    Some(if bearing.abs() < BEARING_MIN { 0.0 } else { bearing })
+    Ahead::Flight(Some(if bearing.abs() < BEARING_MIN { 0.0 } else { bearing }))
 }

@@ -23,7 +23,7 @@ use crate::profile::{GaitProfile, FRAMES_PER_STEP};
 use crate::source::{GaitSource, Speed};
 use crate::stair_posture::stair_posture;
 use crate::stairs::{
-    clearance, heel_on_tread, riser_in_reach, slope_step_scale, swing_ground, toe_clear_of,
+    clearance, heel_on_tread, riser_in_reach, slope_step_scale, swing_ground, toe_clear_of, Ahead,
     HEEL_MARGIN, LEVEL_GRADE, MIN_APPROACH_STEP, MIN_TREAD, REACH_SLACK, STAIR_RISE,
 };
 use crate::terrain::{self, RISER_MIN};
@@ -112,6 +112,39 @@ pub struct WalkOptions {
 /// Step lengths (shares of the stride) tried last in a corner sharper than θ_turn^max: a
 /// turn nearly on the spot, as people turn on a half landing (a 180° turn at 40° a step
 /// takes five steps; a 1.2 m landing holds no five full steps).
+/// One way [`Walker::step`] tries to put the swing foot down.
+#[derive(Debug, Clone, Copy)]
+enum Try {
+    /// A stride of this fraction of the profile's step length.
+    Stride(f64),
+    /// Beside the stance heel on the stance foot's tread (step-to).
+    Join,
+    /// Beside the stance heel, turning on the spot.
+    Pivot,
+}
+
+/// A try of [`Walker::step`]: its turn, its kind, and whether the foot may overhang a
+/// nosing.
+#[derive(Debug, Clone, Copy)]
+struct Choice {
+    turn: f64,
+    kind: Try,
+    overhang: bool,
+}
+
+/// What one try of [`Walker::step`] came to; each refusal keeps its probe point.
+enum Attempt {
+    Stepped(Box<Step>),
+    /// No foothold under the probe.
+    NoHit(DVec3),
+    /// A riser too high this way.
+    Blocked(DVec3, BlockedRiser),
+    /// The sole does not fit at the target; `true` if it would, overhanging a nosing.
+    OffEdge(DVec3, DVec3, bool),
+    /// The heel cannot reach the target: the target and the IK error.
+    Unreachable(DVec3, DVec3, f64),
+}
+
 const PIVOT_SCALES: [f64; 2] = [0.25, 0.1];
 /// A landing foot whose toe tip lies this far below its tread (m) is lifted to stand on its
 /// forefoot: 3 mm, below the scans' noise but above the solver's 5 mm heel tolerance's
@@ -273,7 +306,8 @@ pub struct FootholdSearch {
 /// A step up or down a riser, as B2 planned it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct StairStep {
-    /// Height of the landing tread above the stance surface, m (negative down).
+    /// Height of the landing tread above the tread the swing foot leaves (the riser the
+    /// step crosses), m (negative down).
     pub rise: f64,
     /// Depth of the landing tread along the heading, m (`None`: a landing or floor deeper
     /// than the scan).
@@ -676,6 +710,23 @@ impl Walker {
         scale: f64,
         options: &WalkOptions,
     ) -> Result<FootholdSearch> {
+        self.stride_foothold(surface, foothold, state, turn, scale, options, false)
+    }
+
+    /// [`foothold_turning`](Self::foothold_turning), with `join`: a swing foot on another
+    /// tread than the stance foot joins it beside the stance heel (step-to) whatever the
+    /// stair pattern.
+    #[allow(clippy::too_many_arguments)]
+    fn stride_foothold(
+        &self,
+        surface: &dyn WalkSurface,
+        foothold: &dyn Foothold,
+        state: &WalkState,
+        turn: f64,
+        scale: f64,
+        options: &WalkOptions,
+        join: bool,
+    ) -> Result<FootholdSearch> {
         if !(turn.abs() <= options.max_turn + 1e-12) {
             return Err(Error::InvalidOption { field: "turn", value: turn });
         }
@@ -713,8 +764,9 @@ impl Walker {
         // Step-to: a swing foot still on the tread below (or above) joins the stance foot.
         let swing_z = leg_points_of(sk, &state.pose, state.swing).toe_tip.z;
         let dz = stance_z - swing_z;
-        let step_to =
-            options.stair_pattern == StairPattern::StepTo || dz.abs() > options.comfortable_riser_m;
+        let step_to = join
+            || options.stair_pattern == StairPattern::StepTo
+            || dz.abs() > options.comfortable_riser_m;
         if dz.abs() > STAIR_RISE && step_to {
             // Beside the stance heel, moved back if the next riser up is nearer on this
             // foot's line (a scanned tread's edge is ragged across the stair). Only the
@@ -805,6 +857,16 @@ impl Walker {
         search.hit = foothold.find(surface, &search.probe);
         if let Some(h) = search.hit {
             search.landing_grade = level_or(terrain::grade(surface, h.target, v));
+            // No riser ahead of the stance foot, but the swing foot comes from the tread below
+            // (or above) it: onto a landing the stance foot reached first, it still crosses
+            // that riser, and its swing must clear the nosing. (On a ramp the slope explains
+            // the height between the feet.)
+            let rise = h.target.z - swing_z;
+            let level = search.landing_grade.abs() <= LEVEL_GRADE
+                && state.stance_slope.tan().abs() <= LEVEL_GRADE;
+            if level && rise.abs() > STAIR_RISE && (h.target.z - stance_z).abs() < STAIR_RISE {
+                search.stair = Some(StairStep { rise, tread_depth: None, join: false });
+            }
         }
         Ok(search)
     }
@@ -951,18 +1013,18 @@ impl Walker {
         Ok((posture, contact))
     }
 
-    /// [`stairs::flight_turn`] from the stance foot's middle along the heading.
-    fn flight_turn(
+    /// [`stairs::flight_ahead`] from the stance foot's middle along the heading.
+    fn flight_ahead(
         &self,
         surface: &dyn WalkSurface,
         state: &WalkState,
         options: &WalkOptions,
-    ) -> Option<f64> {
+    ) -> Ahead {
         let dir = DVec2::from_angle(state.heading);
         let foot = flat_foot_length(self.body.skeleton(), state.swing);
         let origin = state.stance_heel + (0.5 * foot * dir).extend(0.0);
         let reach = self.profile.landing(state.swing).x * REACH_SLACK;
-        crate::stairs::flight_turn(surface, origin, dir, reach, options.max_step_height)
+        crate::stairs::flight_ahead(surface, origin, dir, reach, options.max_step_height)
     }
 
     /// The sole of the `side` foot (see [`crate::footing`]).
@@ -1005,13 +1067,10 @@ impl Walker {
         }
         let sk = self.body.skeleton();
         let mut timings = StageTimings::default();
-        let mut first_probe = None;
-        let mut unreachable: Option<(DVec3, f64)> = None;
-        // the first foothold refused because the sole does not fit there
-        let mut off_edge: Option<DVec3> = None;
         // On a flight the feet stay square to the treads; the turn toward the target waits
         // for the landing (or, on winders, comes with the risers' bearing).
-        let square = self.flight_turn(surface, state, options);
+        let ahead = self.flight_ahead(surface, state, options);
+        let square = ahead.square_turn();
         let wanted_turn = self.wanted_turn(state, reach_target, options);
         // A corner sharper than θ_turn^max cannot be turned in one step: the walker shortens
         // the step by θ_turn^max / θ_wanted (never below the shortest step scale), so the
@@ -1043,117 +1102,74 @@ impl Walker {
             turns.push(toward);
         }
         let first_turn = turns[0];
-        let mut blocked = None;
-        let sole = self.sole(state.swing);
-        // each turn at each step length; last, in a sharp corner, each turn as a pivot (the
-        // feet side by side)
-        let tries = turns
+        // A foot turned off a flight's bearing as it steps up (onto a landing, or across a
+        // square riser) rests wholly on its tread at first; its heel over the nosing behind
+        // (made for goings shorter than the foot, walked square to them) only if nothing
+        // else fits: a foot turned onto a landing with its heel over the nosing leaves the
+        // other foot no room beside it. Along the risers' bearing, on winders whose risers
+        // show none, and going down (toes over the nosing ahead), overhanging is how people
+        // walk stairs.
+        let may_overhang = |t: f64| {
+            t.abs() <= FALLBACK_TURN_MIN
+                || ahead == Ahead::Flight(None)
+                || (square.is_some() && t == turn)
+        };
+        // A swing foot a tread below (or above) the stance foot: where no stride fits (a
+        // landing too small to step across while it turns), it joins the stance foot.
+        let swing_z = leg_points_of(sk, &state.pose, state.swing).toe_tip.z;
+        let apart = (state.stance_heel.z - swing_z).abs() > STAIR_RISE;
+        // each turn at each step length; then, feet on two treads, each turn as a join; last,
+        // in a sharp corner, each turn as a pivot (the feet side by side)
+        let tries: Vec<(f64, Try)> = turns
             .iter()
-            .flat_map(|&t| scales.iter().map(move |&s| (t, Some(s))))
-            .chain(turns.iter().filter(|_| corner_cap.is_finite()).map(|&t| (t, None)));
-        for (turn, scale) in tries {
-            let t = Instant::now();
-            let mut search = match scale {
-                Some(scale) => {
-                    self.foothold_turning(surface, foothold, state, turn, scale, options)?
-                }
-                None => self.pivot_foothold(surface, foothold, state, turn),
-            };
-            timings.b2 += t.elapsed().as_secs_f64();
-            first_probe.get_or_insert(search.probe.point);
-            // A riser too high this way: another turn or length may avoid it (an open side
-            // seen while turning on a landing); if none does, the walk stops at it.
-            if let Some(b) = search.blocked {
-                if turn == first_turn {
-                    blocked.get_or_insert(b);
-                }
-                continue;
-            }
-            let Some(mut hit) = search.hit else { continue };
-            // The whole sole on the tread it aims for, never in a riser or over an edge.
-            let footing = Footing {
-                target_z: hit.target.z,
-                rise: search.stair.map_or(0.0, |s| s.rise),
-                max_step: options.max_step_height,
-                grade: search.landing_grade,
-            };
-            let dir = DVec2::from_angle(search.heading);
-            match fitting_heel(surface, hit.target, dir, sole, &footing) {
-                Some(heel) => hit.target = heel,
-                None => {
-                    off_edge.get_or_insert(hit.target);
-                    continue;
-                }
-            }
-            search.hit = Some(hit);
-            let t = Instant::now();
-            let (mut posture, mut contact) = self.posture_and_contact(state, &search, options)?;
-            // The foot lands turned by the keyframes' toe-out, not along the heading: check
-            // the sole where F_t puts it, and if it no longer fits, fit it along the foot
-            // and solve once more.
-            let landed = |pose: &Pose| {
-                let p = leg_points_of(sk, pose, state.swing);
-                (p.heel, DVec2::from_angle(p.yaw()))
-            };
-            let (heel, along) = landed(&posture.pose);
-            if posture.converged
-                && !sole_count(surface, heel.truncate(), along, sole, &footing).fits()
-            {
-                let Some(moved) = fitting_heel(surface, hit.target, along, sole, &footing) else {
-                    off_edge.get_or_insert(hit.target);
-                    continue;
-                };
-                hit.target = moved;
-                search.hit = Some(hit);
-                (posture, contact) = self.posture_and_contact(state, &search, options)?;
-                let (heel, along) = landed(&posture.pose);
-                if !sole_count(surface, heel.truncate(), along, sole, &footing).fits() {
-                    off_edge.get_or_insert(hit.target);
-                    continue;
+            .flat_map(|&t| scales.iter().map(move |&s| (t, Try::Stride(s))))
+            .chain(turns.iter().filter(|_| apart).map(|&t| (t, Try::Join)))
+            .chain(turns.iter().filter(|_| corner_cap.is_finite()).map(|&t| (t, Try::Pivot)))
+            .collect();
+        let mut blocked = None;
+        let mut unreachable: Option<(DVec3, f64)> = None;
+        // the first foothold refused because the sole does not fit there
+        let mut off_edge: Option<DVec3> = None;
+        let mut first_probe = None;
+        let mut deferred = Vec::new();
+        let strict = tries.iter().map(|&(t, kind)| (t, kind, may_overhang(t)));
+        let lenient = |deferred: Vec<(f64, Try)>| deferred.into_iter().map(|(t, k)| (t, k, true));
+        let mut pass: Vec<(f64, Try, bool)> = strict.collect();
+        for round in 0..2 {
+            for &(turn, kind, overhang) in &pass {
+                let attempt = self.attempt(
+                    surface,
+                    foothold,
+                    state,
+                    Choice { turn, kind, overhang },
+                    options,
+                    &mut timings,
+                )?;
+                match attempt {
+                    Attempt::Stepped(step) => return Ok(StepOutcome::Stepped(step)),
+                    Attempt::NoHit(probe) => {
+                        first_probe.get_or_insert(probe);
+                    }
+                    Attempt::Blocked(probe, b) => {
+                        first_probe.get_or_insert(probe);
+                        if turn == first_turn {
+                            blocked.get_or_insert(b);
+                        }
+                    }
+                    Attempt::OffEdge(probe, target, fits_overhanging) => {
+                        first_probe.get_or_insert(probe);
+                        off_edge.get_or_insert(target);
+                        if fits_overhanging && round == 0 {
+                            deferred.push((turn, kind));
+                        }
+                    }
+                    Attempt::Unreachable(probe, target, error) => {
+                        first_probe.get_or_insert(probe);
+                        unreachable = Some((target, error));
+                    }
                 }
             }
-            // A foot the ankle cannot level on a steep short going lands toes down: put its
-            // forefoot on the tread and lift the heel over the nosing instead, as people do.
-            if posture.converged && search.stair.is_some() {
-                let tip = leg_points_of(sk, &posture.pose, state.swing).toe_tip;
-                let sinks = hit.target.z - tip.z;
-                if sinks > FOREFOOT_SINK_M {
-                    hit.target.z += sinks;
-                    search.hit = Some(hit);
-                    (posture, contact) = self.posture_and_contact(state, &search, options)?;
-                }
-            }
-            timings.b3 += t.elapsed().as_secs_f64();
-            if !posture.converged {
-                unreachable = Some((hit.target, posture.error));
-                continue;
-            }
-            let (frames, toe_clearance) = self.swing(
-                surface,
-                state,
-                &search,
-                &posture.pose,
-                &contact,
-                hit.target.z,
-                options,
-                &mut timings,
-            )?;
-            let last = frames.last().copied().unwrap_or(posture.pose);
-            let heel_strike = leg_points_of(sk, &last, state.swing).heel;
-            return Ok(StepOutcome::Stepped(Box::new(Step {
-                side: state.swing,
-                frames,
-                heel_strike,
-                heel_target: hit.target,
-                region: hit.region,
-                bridged: hit.bridged,
-                turn: search.turn,
-                stride: search.stride,
-                timings,
-                stair: search.stair,
-                toe_clearance,
-                landing_slope: search.landing_grade.atan(),
-            })));
+            pass = lenient(std::mem::take(&mut deferred)).collect();
         }
         let position = state.pose.root_position;
         if let Some(b) = blocked {
@@ -1174,6 +1190,129 @@ impl Walker {
                 probe: off_edge.or(first_probe).unwrap_or(position),
             },
         }))
+    }
+
+    /// One way of putting the swing foot down (B2, the sole's fit, B3, B4–B5).
+    #[allow(clippy::too_many_arguments)]
+    fn attempt(
+        &self,
+        surface: &dyn WalkSurface,
+        foothold: &dyn Foothold,
+        state: &WalkState,
+        choice: Choice,
+        options: &WalkOptions,
+        timings: &mut StageTimings,
+    ) -> Result<Attempt> {
+        let sk = self.body.skeleton();
+        let Choice { turn, kind, overhang } = choice;
+        let t = Instant::now();
+        let mut search = match kind {
+            Try::Stride(scale) => {
+                self.foothold_turning(surface, foothold, state, turn, scale, options)?
+            }
+            Try::Join => {
+                self.stride_foothold(surface, foothold, state, turn, 1.0, options, true)?
+            }
+            Try::Pivot => self.pivot_foothold(surface, foothold, state, turn),
+        };
+        timings.b2 += t.elapsed().as_secs_f64();
+        let probe = search.probe.point;
+        // A riser too high this way: another turn or length may avoid it (an open side
+        // seen while turning on a landing); if none does, the walk stops at it.
+        if let Some(b) = search.blocked {
+            return Ok(Attempt::Blocked(probe, b));
+        }
+        let Some(mut hit) = search.hit else { return Ok(Attempt::NoHit(probe)) };
+        // The whole sole on the tread it aims for, never in a riser or over an edge.
+        let sole = self.sole(state.swing);
+        let rise = search.stair.map_or(0.0, |s| s.rise);
+        let footing = Footing {
+            target_z: hit.target.z,
+            rise,
+            max_step: options.max_step_height,
+            grade: search.landing_grade,
+            overhang: overhang || rise < 0.0,
+        };
+        let refused = |target: DVec3, dir: DVec2| {
+            let lenient = Footing { overhang: true, ..footing };
+            let would =
+                !footing.overhang && fitting_heel(surface, target, dir, sole, &lenient).is_some();
+            Ok(Attempt::OffEdge(probe, target, would))
+        };
+        let dir = DVec2::from_angle(search.heading);
+        match fitting_heel(surface, hit.target, dir, sole, &footing) {
+            Some(heel) => hit.target = heel,
+            None => return refused(hit.target, dir),
+        }
+        search.hit = Some(hit);
+        let t = Instant::now();
+        let (mut posture, mut contact) = self.posture_and_contact(state, &search, options)?;
+        // The foot lands turned by the keyframes' toe-out, not along the heading: check
+        // the sole where F_t puts it, and if it no longer fits, fit it along the foot
+        // and solve once more.
+        let landed = |pose: &Pose| {
+            let p = leg_points_of(sk, pose, state.swing);
+            (p.heel, DVec2::from_angle(p.yaw()))
+        };
+        let (heel, along) = landed(&posture.pose);
+        if posture.converged && !sole_count(surface, heel.truncate(), along, sole, &footing).fits()
+        {
+            let Some(moved) = fitting_heel(surface, hit.target, along, sole, &footing) else {
+                return refused(hit.target, along);
+            };
+            hit.target = moved;
+            search.hit = Some(hit);
+            (posture, contact) = self.posture_and_contact(state, &search, options)?;
+            let (heel, along) = landed(&posture.pose);
+            if !sole_count(surface, heel.truncate(), along, sole, &footing).fits() {
+                return refused(hit.target, along);
+            }
+        }
+        // A foot the ankle cannot level on a steep short going lands toes down: put its
+        // forefoot on the tread and lift the heel over the nosing instead, as people do.
+        if posture.converged && search.stair.is_some() {
+            let tip = leg_points_of(sk, &posture.pose, state.swing).toe_tip;
+            let sinks = hit.target.z - tip.z;
+            if sinks > FOREFOOT_SINK_M {
+                hit.target.z += sinks;
+                search.hit = Some(hit);
+                (posture, contact) = self.posture_and_contact(state, &search, options)?;
+                let (heel, along) = landed(&posture.pose);
+                if !sole_count(surface, heel.truncate(), along, sole, &footing).fits() {
+                    return refused(hit.target, along);
+                }
+            }
+        }
+        timings.b3 += t.elapsed().as_secs_f64();
+        if !posture.converged {
+            return Ok(Attempt::Unreachable(probe, hit.target, posture.error));
+        }
+        let (frames, toe_clearance) = self.swing(
+            surface,
+            state,
+            &search,
+            &posture.pose,
+            &contact,
+            hit.target.z,
+            options,
+            timings,
+        )?;
+        let last = frames.last().copied().unwrap_or(posture.pose);
+        let heel_strike = leg_points_of(sk, &last, state.swing).heel;
+        Ok(Attempt::Stepped(Box::new(Step {
+            side: state.swing,
+            frames,
+            heel_strike,
+            heel_target: hit.target,
+            region: hit.region,
+            bridged: hit.bridged,
+            turn: search.turn,
+            stride: search.stride,
+            timings: *timings,
+            stair: search.stair,
+            toe_clearance,
+            landing_slope: search.landing_grade.atan(),
+        })))
     }
 
     /// B4 and B5 of a step whose target posture is `target`, and the toe clearance the swing
