@@ -280,6 +280,10 @@ pub struct WalkState {
     /// Pitch of the ground under the stance foot along the heading, radians (uphill
     /// positive; 0 on the level and on grades under [`LEVEL_GRADE`]).
     pub stance_slope: f64,
+    /// Height the last step put the stance heel above the one before, m (a riser climbed,
+    /// negative descended; 0 on the level and at the start).
+    #[serde(default)]
+    pub last_rise: f64,
 }
 
 /// B2's result for one step length.
@@ -670,7 +674,15 @@ impl Walker {
         let stance_heel = leg_points_of(sk, &pose, stance).heel;
         let dir = DVec2::new(heading.cos(), heading.sin());
         let stance_slope = level_or(terrain::grade(surface, stance_heel, dir)).atan();
-        Ok(WalkState { pose, swing: first_swing, heading, stance_heel, steps: 0, stance_slope })
+        Ok(WalkState {
+            pose,
+            swing: first_swing,
+            heading,
+            stance_heel,
+            steps: 0,
+            stance_slope,
+            last_rise: 0.0,
+        })
     }
 
     /// B2 for one step length: the turn toward `reach_target` (clamped to θ_turn^max), the
@@ -1223,6 +1235,13 @@ impl Walker {
             return Ok(Attempt::Blocked(probe, b));
         }
         let Some(mut hit) = search.hit else { return Ok(Attempt::NoHit(probe)) };
+        // Never straight back down the riser just climbed (or up the one just descended): a
+        // turn that finds the tread behind is no way on. (A heel strike a few centimetres
+        // off its tread's height, a forefoot landing, is no riser climbed.)
+        let (dz, last) = (hit.target.z - state.stance_heel.z, state.last_rise);
+        if dz * last < 0.0 && dz.abs() > STAIR_RISE && last.abs() > 0.5 * dz.abs() {
+            return Ok(Attempt::NoHit(probe));
+        }
         // The whole sole on the tread it aims for, never in a riser or over an edge.
         let sole = self.sole(state.swing);
         let rise = search.stair.map_or(0.0, |s| s.rise);
@@ -1401,6 +1420,7 @@ impl Walker {
             stance_heel: step.heel_strike,
             steps: state.steps + 1,
             stance_slope: step.landing_slope,
+            last_rise: step.heel_strike.z - state.stance_heel.z,
         }
     }
 

@@ -73,8 +73,7 @@ fn up_and_down(s: &PlanSurface, offset: f64, what: &str) {
 
 /// The cases the walker does not yet walk (issue 11 stays open on them); `known_gaps`
 /// walks each and prints what stops it.
-const GAPS: [(StairShape, f64, f64, f64); 2] = [
-    (StairShape::Winder, 0.10, 0.35, 0.6),
+const GAPS: [(StairShape, f64, f64, f64); 1] = [
     // the feet cross the winders straight on: the riser bearings at the outer edge of a
     // 0.6 m winder read as a landing
     (StairShape::Winder, 0.23, 0.15, 0.6),

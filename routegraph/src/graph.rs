@@ -104,12 +104,44 @@ pub struct StairInfo {
     pub riser_m: f64,
     /// The middle of its lowest nosing: where the flight starts.
     pub foot: DVec3,
+    /// Each riser's nosing, bottom to top ([`pointenv::Stair::nosings`]): the edge a way up
+    /// the stair crosses, which the target trajectory crosses as a portal.
+    #[serde(default)]
+    pub nosings: Vec<[DVec3; 2]>,
 }
 
 impl StairInfo {
     pub(crate) fn of(s: &pointenv::Stair) -> Self {
         let foot = s.nosings.first().map_or(DVec3::ZERO, |n| (n.a + n.b) * 0.5);
-        Self { id: s.id, risers: s.risers(), riser_m: s.rise_m() / s.risers().max(1) as f64, foot }
+        Self {
+            id: s.id,
+            risers: s.risers(),
+            riser_m: s.rise_m() / s.risers().max(1) as f64,
+            foot,
+            nosings: s.nosings.iter().map(|n| [n.a, n.b]).collect(),
+        }
+    }
+
+    /// The nosing crossed going from `a` to `b` (either way): the one whose height lies
+    /// between theirs and whose line the segment a–b crosses, nearest the segment's middle.
+    pub fn nosing_between(&self, a: DVec3, b: DVec3) -> Option<[DVec3; 2]> {
+        let (lo, hi) = (a.z.min(b.z), a.z.max(b.z));
+        let mid = ((a + b) * 0.5).truncate();
+        let side =
+            |n: &[DVec3; 2], p: DVec3| (n[1] - n[0]).truncate().perp_dot((p - n[0]).truncate());
+        self.nosings
+            .iter()
+            // the nosing is at the height of the surface above its riser
+            .filter(|n| {
+                let z = 0.5 * (n[0].z + n[1].z);
+                z > lo + 0.015 && z < hi + 0.015
+            })
+            .filter(|n| side(n, a) * side(n, b) <= 0.0)
+            .min_by(|m, n| {
+                let d = |n: &&[DVec3; 2]| ((n[0] + n[1]) * 0.5).truncate().distance(mid);
+                d(m).total_cmp(&d(n))
+            })
+            .copied()
     }
 }
 

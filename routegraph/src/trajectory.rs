@@ -19,7 +19,7 @@ use splines::{Interpolation, Key, Spline};
 
 use crate::error::{Error, Result};
 use crate::funnel;
-use crate::graph::{NodeId, RouteGraph};
+use crate::graph::{EdgeKind, NodeId, RouteGraph};
 use crate::search::Route;
 use crate::standing;
 
@@ -160,12 +160,9 @@ impl Trajectory {
         let mut portals = Vec::with_capacity(ctx.centres.len() + 1);
         portals.push((start, start));
         for k in 0..ctx.centres.len() - 1 {
-            portals.push(funnel::portal(
-                ctx.centres[k],
-                ctx.rho[k],
-                ctx.centres[k + 1],
-                ctx.rho[k + 1],
-            ));
+            portals.push(ctx.risers[k].unwrap_or_else(|| {
+                funnel::portal(ctx.centres[k], ctx.rho[k], ctx.centres[k + 1], ctx.rho[k + 1])
+            }));
         }
         portals.push((goal, goal));
         let taut = funnel::pull(&portals);
@@ -218,6 +215,13 @@ struct Ctx<'a, W: ?Sized> {
     /// Height range a point in node k's disc may take: the largest rise of the route's
     /// edges at k, plus the slope across the disc.
     reach: Vec<f64>,
+    /// For each route edge k → k+1 up or down a stair's riser: the portal on its nosing,
+    /// `(left, right)` walking from k, kept half a body width from the nosing's ends.
+    risers: Vec<Option<(DVec2, DVec2)>>,
+    /// For a node on a stair tread: the nosing's direction and how far across the flight
+    /// a point may lie from it (its clearance less the half-width); along the flight it
+    /// keeps within the disc, so on the tread.
+    across: Vec<Option<(DVec2, f64)>>,
 }
 
 impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
@@ -241,17 +245,55 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
                 (r + 0.03).min(cap)
             })
             .collect();
-        Self { env, graph, pos, centres, rho, reach }
+        let risers: Vec<_> = (0..pos.len().saturating_sub(1))
+            .map(|k| riser_portal(graph, route, k, pos[k], pos[k + 1], w))
+            .collect();
+        let across = (0..pos.len())
+            .map(|k| {
+                let (l, r) = [k.checked_sub(1), Some(k)]
+                    .into_iter()
+                    .flatten()
+                    .find_map(|e| risers.get(e).copied().flatten())?;
+                let t = (r - l).try_normalize()?;
+                Some((t, (nodes[k].radius_m - w).max(0.0)))
+            })
+            .collect();
+        Self { env, graph, pos, centres, rho, reach, risers, across }
+    }
+
+    /// `q` within node k's region: its disc, or on a tread the strip across the flight.
+    fn inside(&self, q: DVec2, k: usize) -> bool {
+        self.clamped(q, k).distance(q) < 1e-9
+    }
+
+    /// `q` moved into node k's region (just inside, so that rounding cannot put it on the
+    /// far side of the edge).
+    fn clamped(&self, q: DVec2, k: usize) -> DVec2 {
+        let c = self.centres[k];
+        let rho = self.rho[k] * (1.0 - 1e-9);
+        match self.across[k] {
+            Some((t, half)) => {
+                let d = q - c;
+                let across = d.dot(t).clamp(-half.max(rho), half.max(rho));
+                let along = d.dot(t.perp()).clamp(-rho, rho);
+                c + across * t + along * t.perp()
+            }
+            None => {
+                let d = q.distance(c);
+                if d > rho && d > 0.0 {
+                    c + (q - c) * (rho / d)
+                } else {
+                    q
+                }
+            }
+        }
     }
 
     /// The route's requested end, if it lies in the end node's disc on a surface; else
     /// the node.
     fn end_point(&self, want: DVec3, k: usize) -> DVec2 {
         let xy = want.truncate();
-        if want.is_finite()
-            && xy.distance(self.centres[k]) <= self.rho[k]
-            && self.surface(xy, k).is_some()
-        {
+        if want.is_finite() && self.inside(xy, k) && self.surface(xy, k).is_some() {
             xy
         } else {
             self.centres[k]
@@ -266,7 +308,7 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
         let mut best: (f64, usize) = (f64::INFINITY, from);
         for k in from..hi {
             let d = q.distance(self.centres[k]);
-            if d <= self.rho[k] && best_in.is_none_or(|b| d < b.0) {
+            if self.inside(q, k) && best_in.is_none_or(|b| d < b.0) {
                 best_in = Some((d, k));
             }
             if d < best.0 {
@@ -287,11 +329,7 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
     /// `q` moved into node k's disc and put on the surface; node k's position if there is
     /// no surface there.
     fn place(&self, q: DVec2, k: usize) -> DVec3 {
-        let c = self.centres[k];
-        let d = q.distance(c);
-        // Just inside, so that rounding cannot put the point on the far side of the edge.
-        let rho = self.rho[k] * (1.0 - 1e-9);
-        let q = if d > rho && d > 0.0 { c + (q - c) * (rho / d) } else { q };
+        let q = self.clamped(q, k);
         match self.surface(q, k) {
             Some(z) if z >= self.pos[k].z - self.reach[k] - 1e-9 => DVec3::new(q.x, q.y, z),
             _ => self.pos[k],
@@ -301,6 +339,40 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
 
 /// Points along `line` every `spacing` of arc length, its ends included (the last piece
 /// may be shorter).
+/// The portal of route edge k (nodes at `a` and `b`) when it crosses a riser of a stair the
+/// graph knows: the nosing, less the half-width `w` at each end, as `(left, right)` walking
+/// from `a`. Disc portals between tread nodes only a lattice spacing apart would bend the
+/// line toward wherever the lattice put each tread's nodes; the nosing lets it run straight
+/// up the flight.
+fn riser_portal(
+    graph: &RouteGraph,
+    route: &Route,
+    k: usize,
+    a: DVec3,
+    b: DVec3,
+    w: f64,
+) -> Option<(DVec2, DVec2)> {
+    let edge = graph.edge(*route.edges.get(k)?)?;
+    if edge.kind != EdgeKind::Step {
+        return None;
+    }
+    let stair = graph.stairs().get(edge.stair?)?;
+    let [n0, n1] = stair.nosing_between(a, b)?;
+    let (n0, n1) = (n0.truncate(), n1.truncate());
+    let len = n0.distance(n1);
+    // too short for the body: the discs decide
+    if len - 2.0 * w < PORTAL_MIN_M {
+        return None;
+    }
+    let t = (n1 - n0) / len;
+    let (p, q) = (n0 + w * t, n1 - w * t);
+    let u = (b - a).truncate();
+    Some(if u.perp_dot(p - a.truncate()) >= u.perp_dot(q - a.truncate()) { (p, q) } else { (q, p) })
+}
+
+/// Shortest riser portal kept (m): below it the way up the stair is the nodes' discs.
+const PORTAL_MIN_M: f64 = 0.05;
+
 fn resample(line: &[DVec2], spacing: f64) -> Vec<DVec2> {
     let Some(&first) = line.first() else { return Vec::new() };
     let mut out = vec![first];
