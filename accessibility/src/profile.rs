@@ -273,11 +273,13 @@ impl Profile {
         }
     }
 
-    /// The walker (bundled keyframes at the profile's speed).
+    /// The walker: the bundled keyframe database's subject for the profile's age group
+    /// ([`gait::KeyframeDatabase::bundled_for`]) at the profile's speed.
     ///
     /// # Errors
     /// As [`body`](Self::body); [`Error::Gait`].
     pub fn walker(&self) -> Result<Walker> {
-        Ok(Walker::with_bundled(self.body()?, self.speed)?)
+        let source = gait::KeyframeDatabase::bundled_for(self.age)?;
+        Ok(Walker::new(self.body()?, source, self.speed)?)
     }
 }

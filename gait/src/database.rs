@@ -12,6 +12,8 @@
 //!             "acceleration": "degree per unit step phase squared"},
 //!   "subjects": [ {
 //!     "id": "…", "description": "…",
+//!     "population": "adult" | "older" | "child",  // the age group it serves (optional)
+//!     "normative_source": "data/gait/…",          // its joint angles' source file (optional)
 //!     "body": null | { BodyDimensions of dhm },   // the subject's body, where known
 //!     "speeds": [ {
 //!       "speed": "VerySlow" | "Slow" | "Free" | "Fast" | "VeryFast",
@@ -33,7 +35,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::OnceLock;
 
-use dhm::{BodyDimensions, Side};
+use dhm::{AgeGroup, BodyDimensions, Side};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -117,6 +119,13 @@ pub struct SubjectFile {
     pub id: String,
     /// What the subject is.
     pub description: String,
+    /// The age group whose walkers use this subject ([`KeyframeDatabase::subject_for`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub population: Option<AgeGroup>,
+    /// The normative file the pelvis and leg angles were built from, relative to the
+    /// repository (what `tests/gait_fidelity.rs` compares the walk with).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normative_source: Option<String>,
     /// Body dimensions of the subject, where known (`null` for a normative mean).
     pub body: Option<BodyDimensions>,
     /// Keyframes per speed.
@@ -172,6 +181,10 @@ pub struct Subject {
     pub id: String,
     /// What the subject is.
     pub description: String,
+    /// The age group it serves, where given.
+    pub population: Option<AgeGroup>,
+    /// The normative file of its pelvis and leg angles, where given.
+    pub normative_source: Option<String>,
     /// Body dimensions, where known.
     pub body: Option<BodyDimensions>,
     /// Keyframes per speed.
@@ -233,7 +246,7 @@ impl KeyframeDatabase {
         })
     }
 
-    /// The default subject of the bundled database.
+    /// The default subject of the bundled database: its first, the adult.
     ///
     /// # Errors
     /// As [`bundled`](Self::bundled).
@@ -244,6 +257,35 @@ impl KeyframeDatabase {
             field: "subjects".into(),
             message: "no subject".into(),
         })
+    }
+
+    /// The bundled subject for walkers of `age` ([`subject_for`](Self::subject_for)).
+    ///
+    /// # Errors
+    /// As [`bundled`](Self::bundled); [`Error::UnknownSubject`].
+    ///
+    /// ```
+    /// use gait::{GaitSource, KeyframeDatabase, Speed};
+    /// let older = KeyframeDatabase::bundled_for(dhm::AgeGroup::Older)?;
+    /// let adult = KeyframeDatabase::bundled_for(dhm::AgeGroup::Adult)?;
+    /// // older adults take shorter steps per step rate (Hollman et al. 2011)
+    /// let wr = |s: &gait::Subject| s.timing(Speed::Free).unwrap().walk_ratio_m_per_step_per_min;
+    /// assert!(wr(older) < wr(adult));
+    /// # Ok::<(), gait::Error>(())
+    /// ```
+    pub fn bundled_for(age: AgeGroup) -> Result<&'static Subject> {
+        KeyframeDatabase::bundled()?.subject_for(age)
+    }
+
+    /// The subject whose population is `age`.
+    ///
+    /// # Errors
+    /// [`Error::UnknownSubject`] naming the age group when no subject serves it.
+    pub fn subject_for(&self, age: AgeGroup) -> Result<&Subject> {
+        self.subjects
+            .iter()
+            .find(|s| s.population == Some(age))
+            .ok_or_else(|| Error::UnknownSubject { id: format!("<population {age:?}>") })
     }
 
     /// Parses and validates a database text; `file` names it in errors.
@@ -311,6 +353,8 @@ impl KeyframeDatabase {
             subjects.push(Subject {
                 id: s.id.clone(),
                 description: s.description.clone(),
+                population: s.population,
+                normative_source: s.normative_source.clone(),
                 body: s.body.clone(),
                 speeds,
             });

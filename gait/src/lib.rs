@@ -13,6 +13,7 @@ pub mod motion;
 pub mod posture;
 pub mod profile;
 pub mod source;
+pub mod spatiotemporal;
 pub mod spline;
 pub mod stair_posture;
 pub mod stairs;

@@ -16,7 +16,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use evaluate::EvaluateArgs;
 use scanwalk::accessibility;
 use scanwalk::dhm::{self, Sex};
-use scanwalk::gait::{Speed, Walker};
+use scanwalk::gait::{KeyframeDatabase, Speed, Walker};
 use scanwalk::plan::region_colour;
 use scanwalk::pointenv::io::{
     self, ReadOptions, ScalarField, ScalarValues, Units, UpAxis, WriteOptions,
@@ -528,7 +528,7 @@ fn walk(
         let (route, s0) = (Some(&plan.route), Some(&plan.trajectory));
         routegraph::svg::write_plan(path, &model, &graph, route, s0)?;
     }
-    let walker = Walker::with_bundled(body, speed)?;
+    let walker = Walker::new(body, KeyframeDatabase::bundled_for(walker_profile.age)?, speed)?;
     let options = walker_profile.walk_options();
     let spinner = stage_spinner("walking");
     let walked = walker.walk(&model, &plan.trajectory.points, &options)?;
