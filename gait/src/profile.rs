@@ -101,6 +101,26 @@ fn smoothstep_d(a: f64, b: f64, x: f64) -> (f64, f64, f64) {
     }
 }
 
+/// End of pre-swing, as a step phase: toe-off at 62 % of the gait cycle (Perry & Burnfield
+/// 2010, *Gait Analysis: Normal and Pathological Function*, 2nd ed.: pre-swing 50–62 %),
+/// i.e. φ = (62 − 50) / 50 of the swing leg's step.
+const TOE_OFF_PHASE: f64 = 0.24;
+
+/// How far the swing foot of a keyframe step lies below the floor, m: the mean angles on
+/// this body's proportions can sink it (on the bundled data, a 1.75 m man: the ball 1.3 cm
+/// at toe-off, the toe tip up to 2 cm in mid-swing), and
+/// B4's swing ankle, led through these heights, would then meet the floor with a foot
+/// pointing down, which B5 can only lift by dorsiflexing the ankle against the keyframes.
+/// Up to toe-off the forefoot rolls over the ball (the toes extend, the ball stays on the
+/// floor); after it the toe tip must clear the floor (the toes are neutral).
+fn sunk_foot(points: &LegPoints, phase: f64, ball_height: f64) -> f64 {
+    if phase <= TOE_OFF_PHASE {
+        (ball_height - points.toe_joint.z).max(0.0)
+    } else {
+        (-points.toe_tip.z).max(0.0)
+    }
+}
+
 /// The keyframes and derived gait measures of one body at one speed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaitProfile {
@@ -159,9 +179,12 @@ impl GaitProfile {
                 })
                 .collect();
             progress[swing.index()][FRAMES_PER_STEP] = 1.0;
+            let ball_height = leg_points_of(skeleton, &skeleton.rest_pose(), swing).toe_joint.z;
             for (j, phase) in ANKLE_KEY_PHASES.iter().enumerate() {
                 let i = (phase * FRAMES_PER_STEP as f64).round() as usize;
-                ankle_heights[swing.index()][j] = step(i).ankle.z;
+                let pts = step(i);
+                ankle_heights[swing.index()][j] =
+                    pts.ankle.z + sunk_foot(&pts, *phase, ball_height);
             }
             if !(stride[swing.index()] > 0.2) {
                 return Err(Error::DegenerateGait {
@@ -229,7 +252,10 @@ impl GaitProfile {
         p[i.min(p.len() - 1)]
     }
 
-    /// The keyframes' swing-ankle heights above the floor at [`ANKLE_KEY_PHASES`], m.
+    /// The keyframes' swing-ankle heights above the floor at [`ANKLE_KEY_PHASES`], m, each
+    /// lifted by however far the keyframe step's foot sinks below the floor there (up to
+    /// toe-off the ball, after it the toe tip), so that B5 need not dorsiflex the ankle
+    /// against the keyframes to keep the foot out of the floor.
     pub fn ankle_heights(&self, swing: Side) -> [f64; 4] {
         self.ankle_heights[swing.index()]
     }
