@@ -2,7 +2,7 @@
 
 use dhm::{AgeGroup, Body, BodyDimensions, Sex, StepCapacity};
 pub use gait::StairPattern;
-use gait::{Speed, WalkOptions, Walker};
+use gait::{Speed, SwingPath, WalkOptions, Walker};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -261,7 +261,11 @@ impl Profile {
     /// own test allows (the body's [`max_step_m`](Self::max_step_m) plus the route
     /// profile's height tolerance for scan noise), so that the walker stops exactly where
     /// the route would have refused; every riser it can walk walked in the profile's stair
-    /// pattern; the rest gait's defaults.
+    /// pattern; the swing ankle advancing as in the keyframes ([`SwingPath::Keyframes`]:
+    /// slow in pre-swing and late swing, as people's does: with the method's linear path
+    /// the swing hip flexes from toe-off on and the knee is still bent at heel strike, the
+    /// adult's hip correlating 0.84 with its normative curve instead of 0.99, see
+    /// `gait/tests/gait_fidelity.rs`); the rest gait's defaults.
     pub fn walk_options(&self) -> WalkOptions {
         let max_step = self.max_step_m() + self.route.height_tolerance_m;
         WalkOptions {
@@ -269,6 +273,7 @@ impl Profile {
             stair_pattern: self.stair_pattern,
             max_step_height: max_step,
             comfortable_riser_m: max_step,
+            swing_path: SwingPath::Keyframes,
             ..WalkOptions::default()
         }
     }
