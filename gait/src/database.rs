@@ -513,6 +513,29 @@ mod tests {
     }
 
     #[test]
+    fn each_age_group_has_its_subject() {
+        let db = KeyframeDatabase::bundled().unwrap();
+        for age in [AgeGroup::Adult, AgeGroup::Older, AgeGroup::Child] {
+            let s = db.subject_for(age).unwrap();
+            assert_eq!(s.population, Some(age));
+            assert!(s.normative_source.as_deref().is_some_and(|p| p.ends_with(".json")));
+        }
+        // the adult is the default subject
+        assert_eq!(KeyframeDatabase::bundled_subject().unwrap().population, Some(AgeGroup::Adult));
+        // a file without populations serves none, and says so
+        let mut f = db.file.clone();
+        for s in &mut f.subjects {
+            s.population = None;
+        }
+        let bare = KeyframeDatabase::from_file(f, "x.json").unwrap();
+        let e = bare.subject_for(AgeGroup::Older).unwrap_err();
+        assert!(
+            matches!(e, Error::UnknownSubject { .. }) && e.to_string().contains("Older"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn json_round_trip() {
         let db = KeyframeDatabase::bundled().unwrap();
         let text = db.to_json().unwrap();

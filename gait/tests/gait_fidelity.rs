@@ -4,8 +4,8 @@
 //! vectors, not the keyframes nor the pose's angle channels), averaged over the steady gait
 //! cycles of the right leg, and compared with the normative mean curves of its source:
 //! Pearson correlation, range of motion and stride length per stature. The figures are
-//! printed (`cargo test -p gait --test gait_fidelity -- --nocapture`) and bounded; they are
-//! quoted in `gait/README.md`.
+//! printed (`cargo test -p gait --test gait_fidelity -- --nocapture`; with `FIDELITY_DUMP=1`
+//! also both curves at every 2 %) and bounded; they are quoted in `gait/README.md`.
 
 mod common;
 
@@ -179,6 +179,17 @@ fn fidelity(case: &Case) -> Fidelity {
             .map(|s| mean(&cycles.iter().map(|c| c[j][s]).collect::<Vec<_>>()))
             .collect();
         let norm: Vec<f64> = source[j][..SAMPLES].to_vec();
+        if std::env::var("FIDELITY_DUMP").is_ok() {
+            for s in 0..SAMPLES {
+                println!(
+                    "{} {j} {:3}% walked {:6.1} source {:6.1}",
+                    case.name,
+                    2 * s,
+                    walked[s],
+                    norm[s]
+                );
+            }
+        }
         r[j] = correlation(&walked, &norm);
         rom[j] = (range(&walked), range(&norm));
     }
