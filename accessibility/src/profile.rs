@@ -105,8 +105,10 @@ impl Profile {
         .with_body_step()
     }
 
-    /// An older person: 1.58 m woman, the database's slow speed (Schwartz et al. 2008's
-    /// "slow" class: slower and shorter steps), 30° turns, risers up to 0.20 m
+    /// An older person: 1.58 m woman, the database's older-adult subject (its cadence from
+    /// the walk ratio of women aged 70–89, Hollman et al. 2011) at its slow speed (Schwartz
+    /// et al. 2008's "slow" class: slower and shorter steps, less knee flexion in swing),
+    /// 30° turns, risers up to 0.20 m
     /// ([`dhm::capacity`]), step-to on stairs: older people negotiate stairs more slowly
     /// and more cautiously than younger ones (Startzell et al. 2000, "Stair negotiation in
     /// older people: a review", J. Am. Geriatr. Soc. 48(5):567–580); both feet on each

@@ -83,8 +83,10 @@
 //! smaller knee flexion in swing, is that of the slower classes of the same data (the
 //! bundled curves themselves: at `Slow` the knee's range of motion is 51.6° and the hip's
 //! 36.7°, at `Free` 55.1° and 42.5°; `tests/gait_fidelity.rs`); its cadence is Hollman et
-//! al. (2011)'s. Its longer double support is not modelled (the keyframes' phases are the
-//! source's).
+//! al. (2011)'s. Its longer double support (Hollman et al. 2011: 27–29 % of the cycle for
+//! women 70–89, against 25–26 % for the adult men's normal pace in the same table) is only
+//! what the slower class of the source has: the file holds no foot-off events, so the
+//! walker's double support is neither adjusted nor measured.
 
 use dhm::{AgeGroup, Dof, Joint, Sex, Side};
 use glam::{DQuat, EulerRot};
