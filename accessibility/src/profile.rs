@@ -2,7 +2,7 @@
 
 use dhm::{AgeGroup, Body, BodyDimensions, Sex, StepCapacity};
 pub use gait::StairPattern;
-use gait::{Speed, WalkOptions, Walker};
+use gait::{Speed, SwingPath, WalkOptions, Walker};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
@@ -105,8 +105,10 @@ impl Profile {
         .with_body_step()
     }
 
-    /// An older person: 1.58 m woman, the database's slow speed (Schwartz et al. 2008's
-    /// "slow" class: slower and shorter steps), 30° turns, risers up to 0.20 m
+    /// An older person: 1.58 m woman, the database's older-adult subject (its cadence from
+    /// the walk ratio of women aged 70–89, Hollman et al. 2011) at its slow speed (Schwartz
+    /// et al. 2008's "slow" class: slower and shorter steps, less knee flexion in swing),
+    /// 30° turns, risers up to 0.20 m
     /// ([`dhm::capacity`]), step-to on stairs: older people negotiate stairs more slowly
     /// and more cautiously than younger ones (Startzell et al. 2000, "Stair negotiation in
     /// older people: a review", J. Am. Geriatr. Soc. 48(5):567–580); both feet on each
@@ -261,7 +263,11 @@ impl Profile {
     /// own test allows (the body's [`max_step_m`](Self::max_step_m) plus the route
     /// profile's height tolerance for scan noise), so that the walker stops exactly where
     /// the route would have refused; every riser it can walk walked in the profile's stair
-    /// pattern; the rest gait's defaults.
+    /// pattern; the swing ankle advancing as in the keyframes ([`SwingPath::Keyframes`]:
+    /// slow in pre-swing and late swing, as people's does: with the method's linear path
+    /// the swing hip flexes from toe-off on and the knee is still bent at heel strike, the
+    /// adult's hip correlating 0.84 with its normative curve instead of 0.99, see
+    /// `gait/tests/gait_fidelity.rs`); the rest gait's defaults.
     pub fn walk_options(&self) -> WalkOptions {
         let max_step = self.max_step_m() + self.route.height_tolerance_m;
         WalkOptions {
@@ -269,15 +275,18 @@ impl Profile {
             stair_pattern: self.stair_pattern,
             max_step_height: max_step,
             comfortable_riser_m: max_step,
+            swing_path: SwingPath::Keyframes,
             ..WalkOptions::default()
         }
     }
 
-    /// The walker (bundled keyframes at the profile's speed).
+    /// The walker: the bundled keyframe database's subject for the profile's age group
+    /// ([`gait::KeyframeDatabase::bundled_for`]) at the profile's speed.
     ///
     /// # Errors
     /// As [`body`](Self::body); [`Error::Gait`].
     pub fn walker(&self) -> Result<Walker> {
-        Ok(Walker::with_bundled(self.body()?, self.speed)?)
+        let source = gait::KeyframeDatabase::bundled_for(self.age)?;
+        Ok(Walker::new(self.body()?, source, self.speed)?)
     }
 }
