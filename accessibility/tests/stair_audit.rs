@@ -32,7 +32,8 @@ fn build(spec: OfficeSpec) -> Office {
 }
 
 /// 15 risers of 0.193 m and goings of 0.26 m, no long ramp: the walkers' route takes the
-/// stair (their walk stops on it today), the wheelchair's is refused.
+/// stair (the adult climbs it; the elderly and the child stop where a scanned tread is
+/// missing), the wheelchair's is refused.
 fn shallow() -> &'static Office {
     static O: OnceLock<Office> = OnceLock::new();
     O.get_or_init(|| {
