@@ -1,6 +1,7 @@
 //! The report folder of an evaluation: `report.json`, `summary.txt`, a plan picture per
 //! storey with the route, the footprints and every finding marked and numbered, and a
-//! stick picture for each finding about the body.
+//! stick picture for each finding about the body, the 3D scene (`scene.glb`) and its
+//! viewer page (`index.html`).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -16,7 +17,9 @@ use pointenv::EnvironmentModel;
 use routegraph::Plan as RoutePlan;
 
 use crate::plan::{Plan, PlanError};
+use crate::scene::{self, SceneError, SceneOptions, Trip};
 use crate::stick;
+use crate::viewer::{write_viewer, PageData, ViewerError};
 
 /// Plan pictures: 4 cm a pixel shows a door's width in over 20 pixels.
 const PLAN_PIXEL_M: f64 = 0.04;
@@ -43,6 +46,9 @@ pub struct Traced<'a> {
     pub evaluation: &'a Evaluation,
     /// The route and its trajectory, when there is one.
     pub plan: Option<&'a RoutePlan>,
+    /// For a refused route: the way the body would take with its step and slope limits
+    /// lifted.
+    pub refused_way: Option<&'a RoutePlan>,
     /// The walk, for a walking profile.
     pub walk: Option<&'a Walk>,
     /// The body that walked.
@@ -55,6 +61,7 @@ impl<'a> Traced<'a> {
         Traced {
             evaluation: &outcome.evaluation,
             plan: outcome.plan.as_ref(),
+            refused_way: outcome.refused_way.as_ref(),
             walk: outcome.walk.as_ref(),
             body: evaluator.walker().map(|w| w.body()),
         }
@@ -76,14 +83,43 @@ pub enum ReportError {
     /// A picture could not be drawn or written.
     #[error(transparent)]
     Picture(#[from] PlanError),
+    /// The 3D scene could not be built or written.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The viewer page could not be written.
+    #[error(transparent)]
+    Viewer(#[from] ViewerError),
 }
 
-/// Write the report of `evaluations` into `dir` (created if missing); returns the files
-/// written.
+/// What a report holds besides `report.json`, `summary.txt` and the pictures.
+#[derive(Debug, Clone, Copy)]
+pub struct ReportOptions {
+    /// Write the 3D scene (`scene.glb`) and its viewer page (`index.html`).
+    pub scene: bool,
+}
+
+impl Default for ReportOptions {
+    fn default() -> Self {
+        ReportOptions { scene: true }
+    }
+}
+
+/// Write the report of `evaluations` into `dir` (created if missing), with the 3D scene
+/// and its viewer; returns the files written.
 pub fn write_report(
     dir: &Path,
     model: &EnvironmentModel,
     evaluations: &[Traced],
+) -> Result<Vec<PathBuf>, ReportError> {
+    write_report_with(dir, model, evaluations, &ReportOptions::default())
+}
+
+/// [`write_report`] with options.
+pub fn write_report_with(
+    dir: &Path,
+    model: &EnvironmentModel,
+    evaluations: &[Traced],
+    options: &ReportOptions,
 ) -> Result<Vec<PathBuf>, ReportError> {
     create_dir(dir)?;
     remove_old_pictures(dir, &["plan_", "stick_"])?;
@@ -135,6 +171,40 @@ pub fn write_report(
         }
         written.extend(write_stick_pictures(dir, &name, model, t)?);
     }
+    if options.scene {
+        written.extend(write_scene_and_viewer(dir, model, evaluations, &storeys)?);
+    }
+    Ok(written)
+}
+
+/// `scene.glb` (every evaluation in one scene) and the viewer page `index.html` with what
+/// it loads; `index.html` is the first file returned.
+pub fn write_scene_and_viewer(
+    dir: &Path,
+    model: &EnvironmentModel,
+    evaluations: &[Traced],
+    storeys: &[(f64, f64)],
+) -> Result<Vec<PathBuf>, ReportError> {
+    let glb_path = dir.join("scene.glb");
+    let trips: Vec<Trip> = evaluations.iter().map(Trip::from).collect();
+    let glb = scene::write_glb(&glb_path, model, &trips, &SceneOptions::default())?;
+    let title = match evaluations.first().map(|t| t.evaluation) {
+        Some(e) => {
+            let p = |v: [f64; 3]| format!("({:.1}, {:.1}, {:.1})", v[0], v[1], v[2]);
+            format!("From {} to {} under {}", p(e.from), p(e.to), e.rules)
+        }
+        None => "No evaluation".to_string(),
+    };
+    let data = PageData {
+        title: &title,
+        evaluations: evaluations
+            .iter()
+            .map(|t| (t.evaluation, t.walk.is_some_and(|w| !w.motion.poses.is_empty())))
+            .collect(),
+        storeys,
+    };
+    let mut written = write_viewer(dir, &glb, &data)?;
+    written.push(glb_path);
     Ok(written)
 }
 

@@ -21,4 +21,6 @@ pub mod evaluation_report;
 pub mod plan;
 pub mod report;
 pub mod scenario;
+pub mod scene;
 pub mod stick;
+pub mod viewer;

@@ -8,7 +8,7 @@ use indicatif::ProgressBar;
 
 use scanwalk::accessibility::{evaluate_many, text_summary, Pair, Profile, RuleSet};
 use scanwalk::evaluation_report::{
-    building_table_text, write_building_report, write_report, Traced,
+    building_table_text, write_building_report, write_report_with, ReportOptions, Traced,
 };
 use scanwalk::scenario::{Building, DEFAULT_SEED};
 
@@ -30,6 +30,7 @@ pub(crate) struct EvaluateArgs {
     pub(crate) json: bool,
     pub(crate) building: bool,
     pub(crate) points: usize,
+    pub(crate) no_scene: bool,
 }
 
 pub(crate) fn run(cloud: Option<&Path>, read: &ReadArgs, args: &EvaluateArgs) -> Result<()> {
@@ -50,8 +51,12 @@ pub(crate) fn run(cloud: Option<&Path>, read: &ReadArgs, args: &EvaluateArgs) ->
     spinner.finish_and_clear();
     if let Some(dir) = &report {
         let traced: Vec<Traced> = outcomes.iter().map(|(e, o)| Traced::of(e, o)).collect();
-        let files = write_report(dir, &building.model, &traced)?;
+        let options = ReportOptions { scene: !args.no_scene };
+        let files = write_report_with(dir, &building.model, &traced, &options)?;
         eprintln!("wrote {} files to {}", files.len(), dir.display());
+        if let Some(page) = files.iter().find(|f| f.ends_with("index.html")) {
+            eprintln!("the walk in 3D: open {} in a browser", page.display());
+        }
     }
     if args.json {
         let values: Vec<&_> = outcomes.iter().map(|(_, o)| &o.evaluation).collect();

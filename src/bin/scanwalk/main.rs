@@ -97,6 +97,10 @@ enum Command {
         /// Write a plan view of the route as SVG.
         #[arg(long)]
         svg: Option<PathBuf>,
+        /// Write the walk in its building as a 3D scene (binary glTF, .glb): the points, the
+        /// route, the footprints and the animated digital human.
+        #[arg(long)]
+        gltf: Option<PathBuf>,
         /// Print one JSON object instead of the text summary.
         #[arg(long)]
         json: bool,
@@ -134,6 +138,9 @@ enum Command {
         /// Points of the default synthetic office.
         #[arg(long, default_value_t = scanwalk::scenario::DEFAULT_POINTS)]
         points: usize,
+        /// Leave the 3D scene (scene.glb) and its viewer (index.html) out of the report.
+        #[arg(long)]
+        no_scene: bool,
         #[command(flatten)]
         read: ReadArgs,
     },
@@ -335,9 +342,11 @@ fn main() -> ExitCode {
         }
         Command::Model { input, ply, json } => model(&input, ply.as_deref(), json),
         Command::Route { trip, profile, json, svg } => route(&trip, &profile, json, svg.as_deref()),
-        Command::Walk { trip, stature, sex, speed, max_turn_deg, age, bvh, svg, json } => {
+        Command::Walk { trip, stature, sex, speed, max_turn_deg, age, bvh, svg, gltf, json } => {
             let body = BodyArgs { stature, sex, speed, max_turn_deg, age };
-            walk(&trip, &body, bvh.as_deref(), svg.as_deref(), json)
+            let out =
+                WalkOutputs { bvh: bvh.as_deref(), svg: svg.as_deref(), gltf: gltf.as_deref() };
+            walk(&trip, &body, &out, json)
         }
         Command::Evaluate {
             cloud,
@@ -349,9 +358,11 @@ fn main() -> ExitCode {
             json,
             building,
             points,
+            no_scene,
             read,
         } => {
-            let args = EvaluateArgs { from, to, profile, rules, report, json, building, points };
+            let args =
+                EvaluateArgs { from, to, profile, rules, report, json, building, points, no_scene };
             evaluate::run(cloud.as_deref(), &read, &args)
         }
     };
@@ -484,13 +495,14 @@ struct BodyArgs {
     age: AgeArg,
 }
 
-fn walk(
-    trip: &TripArgs,
-    who: &BodyArgs,
-    bvh: Option<&Path>,
-    svg: Option<&Path>,
-    json: bool,
-) -> Result<()> {
+/// The files `scanwalk walk` writes.
+struct WalkOutputs<'a> {
+    bvh: Option<&'a Path>,
+    svg: Option<&'a Path>,
+    gltf: Option<&'a Path>,
+}
+
+fn walk(trip: &TripArgs, who: &BodyArgs, out: &WalkOutputs, json: bool) -> Result<()> {
     let sex = match who.sex.to_ascii_lowercase().as_str() {
         "f" | "female" => Sex::Female,
         "m" | "male" => Sex::Male,
@@ -523,7 +535,7 @@ fn walk(
     let t = Instant::now();
     let plan = plan_route(&model, &graph, start, goal, &route_profile, &PlanOptions::default())?;
     seconds.push(("route".to_string(), t.elapsed().as_secs_f64()));
-    if let Some(path) = svg {
+    if let Some(path) = out.svg {
         ensure_parent(path)?;
         let (route, s0) = (Some(&plan.route), Some(&plan.trajectory));
         routegraph::svg::write_plan(path, &model, &graph, route, s0)?;
@@ -533,7 +545,19 @@ fn walk(
     let spinner = stage_spinner("walking");
     let walked = walker.walk(&model, &plan.trajectory.points, &options)?;
     spinner.finish_and_clear();
-    if let Some(path) = bvh {
+    if let Some(path) = out.gltf {
+        let trip = scanwalk::scene::Trip {
+            from: start,
+            to: goal,
+            findings: &[],
+            plan: Some(&plan),
+            refused_way: None,
+            walk: Some(&walked),
+            body: Some(walker.body()),
+        };
+        scanwalk::scene::write_glb(path, &model, &[trip], &Default::default())?;
+    }
+    if let Some(path) = out.bvh {
         ensure_parent(path)?;
         dhm::bvh::write_bvh_file(
             walker.body().skeleton(),
