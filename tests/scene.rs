@@ -132,11 +132,15 @@ fn every_finding_has_a_pin_and_the_walk_its_frames() {
 
 #[test]
 fn bad_walks_still_give_a_valid_scene() {
-    // A goal out in the air far from the building: no route for anyone.
-    let outcomes =
-        evaluated(&[Profile::adult(), Profile::wheelchair()], Some(DVec3::new(500.0, 500.0, 40.0)));
+    // A goal on a stair tread: no route for a wheelchair user (refused, with the way the
+    // body would take), twice.
+    let model = &building().model;
+    let stair = model.stairs().first().expect("a stair");
+    let tread = stair.treads[stair.treads.len() / 2];
+    let on_tread = model.region(tread).expect("tread").centroid;
+    let outcomes = evaluated(&[Profile::wheelchair(), Profile::wheelchair()], Some(on_tread));
     let traced: Vec<Traced> = outcomes.iter().map(|(e, o)| Traced::of(e, o)).collect();
-    assert!(traced.iter().all(|t| !t.evaluation.reachable));
+    assert!(traced.iter().all(|t| !t.evaluation.reachable && t.evaluation.reason.is_some()));
     // And a walk that stopped short: the adult's walk cut after a few steps.
     let good = evaluated(&[Profile::adult()], None);
     let (evaluator, outcome) = &good[0];
@@ -179,8 +183,11 @@ fn a_large_cloud_is_thinned() {
     let options = SceneOptions { max_points: 1000 };
     let glb = scene_glb(&building().model, &[], &options).expect("scene");
     let json = glb_json(&glb);
-    let mesh = node(&json, "environment").expect("environment")["mesh"].as_u64().unwrap();
-    let pos = json["meshes"][mesh as usize]["primitives"][0]["attributes"]["POSITION"].as_u64();
-    let count = json["accessors"][pos.unwrap() as usize]["count"].as_u64().unwrap();
+    let mut count = 0;
+    for name in ["environment-walk", "environment-other"] {
+        let mesh = node(&json, name).expect(name)["mesh"].as_u64().unwrap();
+        let pos = json["meshes"][mesh as usize]["primitives"][0]["attributes"]["POSITION"].as_u64();
+        count += json["accessors"][pos.unwrap() as usize]["count"].as_u64().unwrap();
+    }
     assert!(count <= 1000 && count > 500, "{count}");
 }

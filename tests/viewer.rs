@@ -70,6 +70,37 @@ fn the_report_folder_has_a_viewer_that_works_offline() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+#[test]
+fn walk_writes_its_scene() {
+    let dir = std::env::temp_dir().join(format!("scanwalk-walk-gltf-{}", std::process::id()));
+    let glb = dir.join("walk.glb");
+    let cloud = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/scans/indoor_room_lidar.pcd");
+    let (code, _, err) = scanwalk(&[
+        "walk",
+        cloud.to_str().expect("path"),
+        "--from=-1.0,1.5,-1.27",
+        "--to=6.0,0.5,-1.27",
+        "--gltf",
+        glb.to_str().expect("path"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&glb).expect("walk.glb");
+    assert_eq!(&bytes[0..4], b"glTF");
+    let len = u32::from_le_bytes(bytes[12..16].try_into().expect("length")) as usize;
+    let json: serde_json::Value = serde_json::from_slice(&bytes[20..20 + len]).expect("JSON");
+    let names: Vec<&str> = json["nodes"]
+        .as_array()
+        .expect("nodes")
+        .iter()
+        .filter_map(|n| n["name"].as_str())
+        .collect();
+    for name in ["environment-walk", "evaluation-0-route", "evaluation-0-human-pelvis"] {
+        assert!(names.contains(&name), "no {name} in {names:?}");
+    }
+    assert_eq!(json["animations"][0]["name"], "evaluation-0-walk");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn browser_check(folder: &Path) {
     let browser = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser");
     let Some(chromium) = chromium() else {

@@ -1,6 +1,8 @@
-//! The environment as one point primitive: Q, each walk-surface point in its region's
-//! colour (the plan pictures' colours), obstacles and everything else grey, thinned to at
-//! most [`MAX_POINTS`] so a large building stays a file a browser opens quickly.
+//! The environment as point primitives: Q, each walk-surface point in its region's colour
+//! (the plan pictures' colours) and obstacles dark grey in one, everything else (walls
+//! above head height, ceilings) light grey in another, so a viewer can fade or hide the
+//! ceilings that hide the walk; thinned to at most [`MAX_POINTS`] in all so a large
+//! building stays a file a browser opens quickly.
 
 use pointenv::{EnvironmentModel, PointClass};
 
@@ -15,32 +17,36 @@ const OBSTACLE: [u8; 4] = [95, 95, 100, 255];
 /// Walls above head height, ceilings, relief: light grey.
 const OTHER: [u8; 4] = [175, 175, 180, 255];
 
-/// Positions (the model's frame, Z up) and colours of the kept points: every `k`-th point
-/// of Q, `k` the smallest stride that keeps at most `max_points`. Q is in voxel-key order,
-/// so a stride thins it evenly over the building. Non-finite points are skipped.
-pub(crate) fn thinned_points(
-    model: &EnvironmentModel,
-    max_points: usize,
-) -> (Vec<[f32; 3]>, Vec<[u8; 4]>) {
+/// Positions (the model's frame, Z up) and colours of kept points.
+#[derive(Default)]
+pub(crate) struct Points {
+    pub(crate) positions: Vec<[f32; 3]>,
+    pub(crate) colours: Vec<[u8; 4]>,
+}
+
+/// The kept points of Q: walk surfaces and obstacles first, everything else second. Every
+/// `k`-th point, `k` the smallest stride that keeps at most `max_points`; Q is in
+/// voxel-key order, so a stride thins it evenly over the building. Non-finite points are
+/// skipped.
+pub(crate) fn thinned_points(model: &EnvironmentModel, max_points: usize) -> (Points, Points) {
     let q = model.q();
     let classes = model.classes();
     let stride = q.len().div_ceil(max_points.max(1)).max(1);
-    let mut positions = Vec::with_capacity(q.len() / stride + 1);
-    let mut colours = Vec::with_capacity(q.len() / stride + 1);
+    let (mut walk, mut other) = (Points::default(), Points::default());
     for (i, p) in q.iter().enumerate().step_by(stride) {
         if !p.is_finite() {
             continue;
         }
-        let colour = match classes.get(i) {
+        let (to, colour) = match classes.get(i) {
             Some(PointClass::Walk(r)) => {
                 let [r, g, b] = region_colour(*r);
-                [r, g, b, 255]
+                (&mut walk, [r, g, b, 255])
             }
-            Some(PointClass::Obstacle) => OBSTACLE,
-            _ => OTHER,
+            Some(PointClass::Obstacle) => (&mut walk, OBSTACLE),
+            _ => (&mut other, OTHER),
         };
-        positions.push(p.as_vec3().to_array());
-        colours.push(colour);
+        to.positions.push(p.as_vec3().to_array());
+        to.colours.push(colour);
     }
-    (positions, colours)
+    (walk, other)
 }

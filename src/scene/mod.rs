@@ -14,7 +14,9 @@
 //!
 //! Node names use `-` between parts: three.js's loader strips `/ . : [ ]` from names.
 //!
-//! * `environment`: the point primitive (Q, thinned to [`MAX_POINTS`]).
+//! * `environment`: Q, thinned to [`MAX_POINTS`], as two point primitives:
+//!   `environment-walk` (walk surfaces in their regions' colours, obstacles dark grey) and
+//!   `environment-other` (walls above head height, ceilings: light grey).
 //! * `evaluation-{i}`: evaluation `i` of the report (its order in `report.json`), with
 //!   children `…-route` (the target trajectory, a line), `…-refused` (for a refused route:
 //!   the way the body would take without its step and slope limits), `…-footprints`,
@@ -137,21 +139,26 @@ pub fn scene_glb(
         ..Default::default()
     });
 
-    let (positions, colours) = environment::thinned_points(model, options.max_points);
-    if let (Some(p), Some(c)) = (b.floats(&positions, Use::Vertices), b.colours(&colours)) {
+    let (walk, other) = environment::thinned_points(model, options.max_points);
+    let env = b.root.push(json::Node { name: Some("environment".into()), ..Default::default() });
+    b.adopt(root, env);
+    for (name, points) in [("environment-walk", walk), ("environment-other", other)] {
+        let p = b.floats(&points.positions, Use::Vertices);
+        let c = b.colours(&points.colours);
+        let (Some(p), Some(c)) = (p, c) else { continue };
         let mesh = b.mesh(
-            "environment",
+            name,
             mesh::Mode::Points,
             &[(mesh::Semantic::Positions, p), (mesh::Semantic::Colors(0), c)],
             None,
             None,
         );
         let node = b.root.push(json::Node {
-            name: Some("environment".into()),
+            name: Some(name.into()),
             mesh: Some(mesh),
             ..Default::default()
         });
-        b.adopt(root, node);
+        b.adopt(env, node);
     }
 
     let route = b.material("route", marks::ROUTE);

@@ -41,7 +41,7 @@
   scene.add(sun);
   const controls = new T.OrbitControls(camera, renderer.domElement);
   controls.enableDamping = true;
-  controls.listenToKeyEvents && controls.listenToKeyEvents(renderer.domElement);
+  // No OrbitControls keys: the arrows step the walk (see the keydown handler).
   const clock = new T.Clock();
   const cut = new T.Plane(new T.Vector3(0, -1, 0), Infinity);
   renderer.clippingPlanes = [];
@@ -194,6 +194,21 @@
     renderer.clippingPlanes = [cut];
   }
 
+  // The points above head height (ceilings, high walls) hide the walk from above.
+  function setCeilings(value) {
+    $('ceilings').value = value;
+    const other = node('environment-other');
+    if (!other) return;
+    other.visible = value !== 'hidden';
+    other.traverse((o) => {
+      if (!o.isPoints) return;
+      o.material.transparent = value === 'faded';
+      o.material.opacity = value === 'faded' ? 0.18 : 1;
+      o.material.depthWrite = value !== 'faded';
+      o.material.needsUpdate = true;
+    });
+  }
+
   function fillControls() {
     const sel = $('profile');
     report.evaluations.forEach((e, i) => {
@@ -215,12 +230,18 @@
       st.appendChild(o);
     });
     st.addEventListener('change', () => setStorey(st.value));
+    $('ceilings').addEventListener('change', () => setCeilings($('ceilings').value));
     $('play').addEventListener('click', () => setPlaying(!state.playing));
     $('time').addEventListener('input', () => { setPlaying(false); setTime(Number($('time').value)); });
     $('fit').addEventListener('click', () => { state.follow = false; fitAll(); });
     $('follow').addEventListener('click', () => {
       state.follow = !state.follow;
       $('follow').setAttribute('aria-pressed', String(state.follow));
+      const pelvis = node('evaluation-' + state.current + '-human-pelvis');
+      if (state.follow && pelvis) {
+        const p = worldOf(pelvis);
+        flyTo(p, p.clone().add(new T.Vector3(-3.5, 3.2, 3.5)));
+      }
     });
     $('where').textContent = report.title || '';
   }
@@ -234,6 +255,10 @@
     else if (ev.key === 'Home') { setTime(0); }
     else if (ev.key === 'f' || ev.key === 'F') { state.follow = false; fitAll(); }
     else if (ev.key === 'c' || ev.key === 'C') { $('follow').click(); }
+    else if (ev.key === 'h' || ev.key === 'H') {
+      const order = ['faded', 'hidden', 'shown'];
+      setCeilings(order[(order.indexOf($('ceilings').value) + 1) % order.length]);
+    }
     else if (ev.key === 'PageUp' || ev.key === 'PageDown') {
       ev.preventDefault();
       const n = report.storeys.length;
@@ -302,6 +327,7 @@
     return p ? worldOf(p).toArray() : null;
   };
   window.scanwalkViewer.selectProfile = (i) => selectProfile(i);
+  window.scanwalkViewer.setTime = (t) => setTime(t);
   window.scanwalkViewer.setPlaying = (on) => setPlaying(on);
   window.scanwalkViewer.inFlight = () => flight !== null;
 
@@ -313,7 +339,7 @@
     mixer = new T.AnimationMixer(gltf.scene);
     const env = node('environment');
     gltf.scene.traverse((o) => {
-      if (o.isPoints) { o.material.size = 0.035; o.material.sizeAttenuation = true; o.material.needsUpdate = true; }
+      if (o.isPoints) { o.material.size = 0.06; o.material.sizeAttenuation = true; o.material.needsUpdate = true; }
     });
     bounds = new T.Box3().setFromObject(env || gltf.scene);
     if (bounds.isEmpty()) bounds = new T.Box3().setFromObject(gltf.scene);
@@ -324,6 +350,7 @@
     controls.target.copy(c);
     camera.far = size * 10;
     camera.updateProjectionMatrix();
+    setCeilings('faded');
     const first = report.evaluations.findIndex((e) => e.walked);
     selectProfile(first >= 0 ? first : 0);
     $('loading').textContent = '';

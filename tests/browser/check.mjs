@@ -73,6 +73,13 @@ try {
     check('animation advances', s.time > 0.3 && p0 && s.p && dist(p0, s.p) > 0.05, { p0, ...s });
     await page.click('#play');
     await page.screenshot({ path: `${shots}/walking.png` });
+    // The README's picture: the walker a fifth of the way, followed.
+    await page.evaluate(() => window.scanwalkViewer.setTime(window.scanwalkViewer.state.duration * 0.2));
+    await page.click('#follow');
+    await page.waitForFunction(() => !window.scanwalkViewer.inFlight(), null, { timeout: 10000 });
+    await page.waitForTimeout(300);
+    await page.screenshot({ path: `${shots}/follow.png` });
+    await page.click('#follow');
   } else {
     check('animation advances', false, 'no evaluation walked');
   }
