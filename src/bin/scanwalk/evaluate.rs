@@ -52,8 +52,10 @@ pub(crate) fn run(cloud: Option<&Path>, read: &ReadArgs, args: &EvaluateArgs) ->
     if let Some(dir) = &report {
         let traced: Vec<Traced> = outcomes.iter().map(|(e, o)| Traced::of(e, o)).collect();
         let options = ReportOptions { scene: !args.no_scene };
+        let t = std::time::Instant::now();
         let files = write_report_with(dir, &building.model, &traced, &options)?;
-        eprintln!("wrote {} files to {}", files.len(), dir.display());
+        let secs = t.elapsed().as_secs_f64();
+        eprintln!("wrote {} files to {} in {secs:.2} s", files.len(), dir.display());
         if let Some(page) = files.iter().find(|f| f.ends_with("index.html")) {
             eprintln!("the walk in 3D: open {} in a browser", page.display());
         }
