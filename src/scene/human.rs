@@ -203,7 +203,8 @@ pub(crate) fn add_walk_animation(
     }
     let n = motion.poses.len();
     let times: Vec<[f32; 1]> = (0..n).map(|i| [(i as f64 * dt) as f32]).collect();
-    let mut per_joint: Vec<Vec<[f32; 4]>> = vec![Vec::with_capacity(n); JOINT_COUNT];
+    let mut per_joint: Vec<Vec<[f32; 4]>> =
+        (0..JOINT_COUNT).map(|_| Vec::with_capacity(n)).collect();
     let mut root: Vec<[f32; 3]> = Vec::with_capacity(n);
     let mut last = [Quat::IDENTITY; JOINT_COUNT];
     for (f, pose) in motion.poses.iter().enumerate() {

@@ -127,6 +127,21 @@ impl<'a> From<&Traced<'a>> for Trip<'a> {
 /// [`SceneError::Json`] or [`SceneError::TooLarge`]; bad or empty walks are not errors:
 /// a walk that did not start, a route that was refused, a profile that does not walk all
 /// give a valid scene with what there is (start, goal, the stop point, the findings).
+///
+/// ```no_run
+/// use scanwalk::accessibility::{Profile, RuleSet};
+/// use scanwalk::evaluation_report::Traced;
+/// use scanwalk::scenario::Building;
+/// use scanwalk::scene::{scene_glb, SceneOptions, Trip};
+/// let b = Building::synthetic(600_000, 1)?;
+/// let (from, to) = (b.place("entrance")?, b.place("top")?);
+/// let outcomes = b.evaluate(from, to, &[Profile::adult()], RuleSet::Ada2010)?;
+/// let traced: Vec<Traced> = outcomes.iter().map(|(e, o)| Traced::of(e, o)).collect();
+/// let trips: Vec<Trip> = traced.iter().map(Trip::from).collect();
+/// let glb = scene_glb(&b.model, &trips, &SceneOptions::default())?;
+/// assert_eq!(&glb[..4], b"glTF");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn scene_glb(
     model: &EnvironmentModel,
     trips: &[Trip],
