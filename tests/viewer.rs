@@ -21,7 +21,7 @@ fn scanwalk(args: &[&str]) -> (i32, String, String) {
 
 fn chromium() -> Option<PathBuf> {
     if let Ok(p) = std::env::var("SCANWALK_CHROMIUM") {
-        return Some(PathBuf::from(p));
+        return Some(PathBuf::from(p)).filter(|p| p.is_file());
     }
     ["/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"]
         .into_iter()
