@@ -63,7 +63,8 @@ pub(crate) fn step_frames(
         }
         if i < FRAMES_PER_STEP {
             // (the last frame is F_t, whose heel B3 placed)
-            keep_toes_above(skeleton, &mut pose, swing, curves.swing_floor[i - 1]);
+            let margin = if curves.landing_pitch.is_none() { swing_toe_margin(phase) } else { 0.0 };
+            keep_toes_above(skeleton, &mut pose, swing, curves.swing_floor[i - 1] + margin);
         }
         // once off the floor the toes return to neutral at a bounded rate, not in one frame
         let t = toe_limits.clamp(pose.angles[toe].max(previous_toe - TOE_RETURN_PER_FRAME));
@@ -95,6 +96,21 @@ fn level_foot_over_stair(skeleton: &Skeleton, pose: &mut Pose, swing: Side, phas
         // dorsiflexion raises the toes (pitch) about one for one
         pose.set_angle(d, lim.clamp(pose.angle(d) + (floor - pitch)));
     }
+}
+
+/// Minimum toe clearance in mid-swing on level ground, m: 1.29 ± 0.45 cm in young adults
+/// (Winter 1992, "Foot trajectory in human gait: a precise and multifactorial motor control
+/// task", Phys. Ther. 72:45–53); older adults keep about as much (Barrett, Mills & Begg
+/// 2010, Gait & Posture 32:429–435, a systematic review: no consistent difference with age).
+pub const MIN_TOE_CLEARANCE_M: f64 = 0.0129;
+
+/// How high above the floor a level step keeps the swing toe tip at `phase`, m: nothing at
+/// toe-off (φ = 0.24: 62 % of the gait cycle, Perry & Burnfield 2010), the minimum toe
+/// clearance through mid-swing, nothing again as the foot comes down to its heel strike.
+/// The keyframes' mean angles on a body of other proportions would otherwise drag the toes
+/// over the floor in mid-swing, which people do not.
+fn swing_toe_margin(phase: f64) -> f64 {
+    MIN_TOE_CLEARANCE_M * smoothstep(0.24, 0.45, phase) * (1.0 - smoothstep(0.8, 0.95, phase))
 }
 
 /// Raises the swing toe tip to the floor at `floor` if it is below: first the toes extend,

@@ -1568,9 +1568,10 @@ impl Walker {
 const STAIR_CLEARANCE_FRAMES: (usize, usize) = (25, 99);
 /// Frames over which a level step's minimum toe clearance (MTC) is measured: mid-swing, where
 /// MTC occurs (≈ 75–87 % of the gait cycle, Begg et al. 2007, *Gait & Posture* 25:191–198),
-/// φ ≈ 0.3–0.8 of the step; the model's foot grazes the floor at toe-off and just before heel
-/// strike (it is kept on, not through, the floor there), which is contact, not clearance.
-const LEVEL_CLEARANCE_FRAMES: (usize, usize) = (30, 80);
+/// φ ≈ 0.5–0.74 of the step; the model's foot grazes the floor at toe-off and just before
+/// heel strike (it is kept on, not through, the floor there), which is contact, not
+/// clearance.
+const LEVEL_CLEARANCE_FRAMES: (usize, usize) = (50, 74);
 
 /// `grade`, or 0 if it is below [`LEVEL_GRADE`] (scan noise on a level floor).
 fn level_or(grade: f64) -> f64 {
