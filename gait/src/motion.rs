@@ -133,18 +133,13 @@ fn keep_toes_above(skeleton: &Skeleton, pose: &mut Pose, swing: Side, floor: f64
     // toes: between their angle and flat
     let t1 = flat(pose);
     pose.set_angle(toe, t1);
-    if tip(pose) >= floor {
-        let (mut lo, mut hi) = (t0, t1);
-        for _ in 0..BISECTIONS {
-            let mid = 0.5 * (lo + hi);
-            pose.set_angle(toe, mid);
-            if tip(pose) >= floor {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        pose.set_angle(toe, hi);
+    let at_flat = tip(pose);
+    if at_flat >= floor {
+        let t = least_lift((t0, pts.toe_tip.z), (t1, at_flat), floor, |t| {
+            pose.set_angle(toe, t);
+            tip(pose)
+        });
+        pose.set_angle(toe, t);
         return;
     }
     // ankle: dorsiflex with the toes kept flat
@@ -157,21 +152,51 @@ fn keep_toes_above(skeleton: &Skeleton, pose: &mut Pose, swing: Side, floor: f64
         pose.set_angle(toe, t);
     };
     set(pose, d1);
-    if tip(pose) < floor {
+    let at_max = tip(pose);
+    if at_max < floor {
         return;
     }
-    let (mut lo, mut hi) = (d0, d1);
-    for _ in 0..BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        set(pose, mid);
-        if tip(pose) >= floor {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    set(pose, hi);
+    let d = least_lift((d0, at_flat), (d1, at_max), floor, |d| {
+        set(pose, d);
+        tip(pose)
+    });
+    set(pose, d);
 }
 
-/// Bisection steps of the toe-clearance correction (angle resolution ≈ range / 2¹²).
-const BISECTIONS: usize = 12;
+/// The least angle in `[lo.0, hi.0]` whose toe height `f` reaches `floor`, given
+/// `f(lo) < floor <= f(hi)` and `f` rising: regula falsi with the Illinois weighting (the
+/// toe's height is smooth in one angle, so a few evaluations reach the tolerance where
+/// bisection needs a dozen). The angle returned always meets the floor.
+fn least_lift(lo: (f64, f64), hi: (f64, f64), floor: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+    let (mut a, mut fa) = (lo.0, lo.1 - floor);
+    let (mut b, mut fb) = (hi.0, hi.1 - floor);
+    // (fb may be halved by the weighting; `above` is the toe's real height over the floor at b)
+    let mut above = fb;
+    let mut side = 0i8;
+    for _ in 0..LIFT_ITERATIONS {
+        if above <= LIFT_TOLERANCE_M || (b - a).abs() < 1e-9 {
+            break;
+        }
+        let c = if fb - fa > 1e-15 { b - fb * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
+        let fc = f(c) - floor;
+        if fc >= 0.0 {
+            (b, fb, above) = (c, fc, fc);
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        } else {
+            (a, fa) = (c, fc);
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    b
+}
+
+/// Most evaluations of the toe-clearance correction, and the height above the floor it
+/// may leave the toe tip (m): half a millimetre, below a scan's noise.
+const LIFT_ITERATIONS: usize = 12;
+const LIFT_TOLERANCE_M: f64 = 0.0005;
