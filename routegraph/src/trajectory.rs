@@ -5,7 +5,10 @@
 //!    within the node's margin to the edge of its level surface (so the line does not cut
 //!    across a step it does not walk, or off a platform).
 //! 2. The string is pulled taut through the chain of discs (a funnel algorithm): corners
-//!    are cut where the clearance allows.
+//!    are cut where the clearance allows. Up or down a stair the graph knows, the portal
+//!    of an edge across a riser is that riser's nosing (less the half-width at each end),
+//!    and a tread node's region is the strip across the flight, so that the line runs
+//!    straight up the flight wherever the lattice put the treads' nodes.
 //! 3. The taut line is resampled, smoothed by a Catmull-Rom spline through the samples,
 //!    and resampled again at a regular spacing.
 //! 4. Each point is kept inside the disc of the route node it belongs to, and put on the
@@ -337,8 +340,6 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
     }
 }
 
-/// Points along `line` every `spacing` of arc length, its ends included (the last piece
-/// may be shorter).
 /// The portal of route edge k (nodes at `a` and `b`) when it crosses a riser of a stair the
 /// graph knows: the nosing, less the half-width `w` at each end, as `(left, right)` walking
 /// from `a`. Disc portals between tread nodes only a lattice spacing apart would bend the
@@ -373,6 +374,8 @@ fn riser_portal(
 /// Shortest riser portal kept (m): below it the way up the stair is the nodes' discs.
 const PORTAL_MIN_M: f64 = 0.05;
 
+/// Points along `line` every `spacing` of arc length, its ends included (the last piece
+/// may be shorter).
 fn resample(line: &[DVec2], spacing: f64) -> Vec<DVec2> {
     let Some(&first) = line.first() else { return Vec::new() };
     let mut out = vec![first];
