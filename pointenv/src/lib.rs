@@ -17,7 +17,7 @@ pub mod synth;
 
 pub use cloud::PointCloud;
 pub use error::{Error, Result};
-pub use model::{EnvironmentBuilder, EnvironmentModel, PointClass, Ramp, Region, Stair};
+pub use model::{EnvironmentBuilder, EnvironmentModel, PointClass, Ramp, Region, Segment, Stair};
 pub use query::{
     Cylinder, ObstacleQuery, RegionHit, RegionId, Support, SurfaceSample, WalkSurface,
 };

@@ -75,11 +75,16 @@ fn element_at(model: &EnvironmentModel, at: DVec3) -> Option<String> {
             return Some(format!("stair {} tread {k}", s.id));
         }
     }
+    // A stair's top or bottom floor is its landing only near the stair: the floor a stair
+    // starts from is often the whole storey.
     for s in model.stairs() {
-        if region == s.top {
+        let near = |n: Option<&pointenv::Segment>| {
+            n.is_some_and(|n| segment_distance(at, n) <= s.width_m.max(1.0) + LANDING_SLACK_M)
+        };
+        if region == s.top && near(s.nosings.last()) {
             return Some(format!("stair {} top landing", s.id));
         }
-        if region == s.bottom {
+        if region == s.bottom && near(s.nosings.first()) {
             return Some(format!("stair {} bottom landing", s.id));
         }
     }
@@ -101,20 +106,26 @@ fn element_at(model: &EnvironmentModel, at: DVec3) -> Option<String> {
 /// line, and 0.3 m tolerates a ragged scanned edge (where goings are shorter, the nearest
 /// nosing wins).
 fn riser_of(stairs: &[pointenv::Stair], at: DVec3) -> Option<(usize, usize)> {
-    let p = at.truncate();
     stairs
         .iter()
         .flat_map(|s| {
-            s.nosings.iter().enumerate().map(move |(k, n)| {
-                let (a, b) = (n.a.truncate(), n.b.truncate());
-                let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-12)).clamp(0.0, 1.0);
-                (s.id, k, p.distance(a + (b - a) * t))
-            })
+            s.nosings.iter().enumerate().map(move |(k, n)| (s.id, k, segment_distance(at, n)))
         })
         .filter(|&(_, _, d)| d <= 0.3)
         .min_by(|x, y| x.2.total_cmp(&y.2))
         .map(|(s, k, _)| (s, k))
 }
+
+/// Distance on the plan from `at` to the nosing `n`, m.
+fn segment_distance(at: DVec3, n: &pointenv::Segment) -> f64 {
+    let (p, a, b) = (at.truncate(), n.a.truncate(), n.b.truncate());
+    let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-12)).clamp(0.0, 1.0);
+    p.distance(a + (b - a) * t)
+}
+
+/// A stair's landing reaches as deep as the stair is wide (IBC 2018 §1011.6: at least the
+/// stair's width, or 48 in where straight); half a metre more for a foot at its edge.
+const LANDING_SLACK_M: f64 = 0.5;
 
 impl Criterion for Reachability {
     fn name(&self) -> &'static str {
