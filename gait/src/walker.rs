@@ -1143,10 +1143,11 @@ impl Walker {
         // the first foothold refused because the sole does not fit there
         let mut off_edge: Option<DVec3> = None;
         let mut first_probe = None;
+        // first every try as `may_overhang` says; then, again, those refused only because
+        // the foot may not overhang, now allowed to
         let mut deferred = Vec::new();
-        let strict = tries.iter().map(|&(t, kind)| (t, kind, may_overhang(t)));
-        let lenient = |deferred: Vec<(f64, Try)>| deferred.into_iter().map(|(t, k)| (t, k, true));
-        let mut pass: Vec<(f64, Try, bool)> = strict.collect();
+        let mut pass: Vec<(f64, Try, bool)> =
+            tries.iter().map(|&(t, kind)| (t, kind, may_overhang(t))).collect();
         for round in 0..2 {
             for &(turn, kind, overhang) in &pass {
                 let attempt = self.attempt(
@@ -1181,7 +1182,7 @@ impl Walker {
                     }
                 }
             }
-            pass = lenient(std::mem::take(&mut deferred)).collect();
+            pass = deferred.drain(..).map(|(t, kind)| (t, kind, true)).collect();
         }
         let position = state.pose.root_position;
         if let Some(b) = blocked {
