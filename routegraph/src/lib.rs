@@ -69,7 +69,7 @@ pub use error::{ComponentInfo, Endpoint, Error, Result};
 pub use graph::{Edge, EdgeId, EdgeKind, GraphStats, Node, NodeId, RouteGraph, StairInfo};
 pub use search::{Route, SearchOptions};
 pub use summary::RouteSummary;
-pub use trajectory::{Trajectory, TrajectoryParams};
+pub use trajectory::{disc_radius, Trajectory, TrajectoryParams, DEFAULT_MARGIN_M};
 
 #[doc(no_inline)]
 pub use pointenv::EnvironmentModel;

@@ -1,9 +1,11 @@
 //! The target walking trajectory S^0: the route turned into a smooth line on the walk
 //! surfaces, inside the clearance cylinders.
 //!
-//! 1. Each route node's disc is its cylinder shrunk by the body's half-width, and kept
-//!    within the node's margin to the edge of its level surface (so the line does not cut
-//!    across a step it does not walk, or off a platform).
+//! 1. Each route node's disc is its cylinder shrunk by the body's half-width plus a
+//!    margin where the way is wide enough (people keep off walls; the body sways and
+//!    swings its arms about the line), by less where it is not, and kept within the
+//!    node's margin to the edge of its level surface (so the line does not cut across a
+//!    step it does not walk, or off a platform).
 //! 2. The string is pulled taut through the chain of discs (a funnel algorithm): corners
 //!    are cut where the clearance allows. Up or down a stair the graph knows, the portal
 //!    of an edge across a riser is that riser's nosing (less the half-width at each end),
@@ -36,12 +38,35 @@ pub struct TrajectoryParams {
     pub smooth: bool,
     /// Samples of the spline per spacing, for measuring its length. Default 8.
     pub spline_samples: usize,
+    /// Clearance kept beyond the body's half-width where the way is wide enough (m).
+    /// Default [`DEFAULT_MARGIN_M`]. Where a node's clearance leaves less than this beyond
+    /// the half-width, the line keeps to the middle of what is left (see
+    /// [`disc_radius`]): it never comes nearer an obstacle than the half-width.
+    pub margin_m: f64,
 }
+
+/// Default [`TrajectoryParams::margin_m`] (m). People walking keep clear of walls when
+/// they can: pedestrians keep about 0.45 m (18 in) from a wall (Fruin 1971, *Pedestrian
+/// Planning and Design*, the "edge effect"), and the walking body sways about its line by
+/// ±2–3 cm at the pelvis (Saunders, Inman & Eberhart 1953, *J. Bone Joint Surg.* 35-A)
+/// with its hands swinging a few centimetres outwards. 0.15 m is chosen well below
+/// Fruin's figure so that the line still keeps its full margin in corridors from about
+/// 0.85 m wide (twice an adult's 0.275 m half-width plus the margin).
+pub const DEFAULT_MARGIN_M: f64 = 0.15;
 
 impl Default for TrajectoryParams {
     fn default() -> Self {
-        Self { spacing_m: 0.35, smooth: true, spline_samples: 8 }
+        Self { spacing_m: 0.35, smooth: true, spline_samples: 8, margin_m: DEFAULT_MARGIN_M }
     }
+}
+
+/// Radius of a route node's disc for a body of half-width `w` keeping `margin` more where
+/// there is room: the node's clearance `radius` less `w + margin`, but where that leaves
+/// less than half of the slack `radius − w`, half the slack (a door just wider than the
+/// body is passed through its middle half, not along a jamb). Never negative.
+pub fn disc_radius(radius: f64, w: f64, margin: f64) -> f64 {
+    let slack = (radius - w).max(0.0);
+    (radius - w - margin).max(0.5 * slack).min(slack)
 }
 
 /// The target trajectory S^0 = {s_k}: points on the walk surfaces at a regular spacing,
@@ -144,6 +169,13 @@ impl Trajectory {
                 reason: "must be finite and ≥ 0",
             });
         }
+        if !(params.margin_m.is_finite() && params.margin_m >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "margin_m",
+                value: params.margin_m,
+                reason: "must be finite and ≥ 0",
+            });
+        }
         if let Some(&bad) = route.nodes.iter().find(|&&v| graph.node(v).is_none()) {
             return Err(Error::InvalidParameter {
                 name: "route.nodes",
@@ -151,7 +183,7 @@ impl Trajectory {
                 reason: "names a node that is not in the graph",
             });
         }
-        let ctx = Ctx::new(env, graph, route, half_width_m);
+        let ctx = Ctx::new(env, graph, route, half_width_m, params.margin_m);
         let mut traj = Trajectory { spacing_m: spacing, ..Self::default() };
         if ctx.centres.is_empty() {
             return Ok(traj);
@@ -213,7 +245,8 @@ struct Ctx<'a, W: ?Sized> {
     pos: Vec<DVec3>,
     /// Node positions, horizontally.
     centres: Vec<DVec2>,
-    /// Disc radii: cylinder less half-width, within the margin.
+    /// Disc radii: cylinder less half-width and margin ([`disc_radius`]), within the
+    /// node's margin to its surface's edge.
     rho: Vec<f64>,
     /// Height range a point in node k's disc may take: the largest rise of the route's
     /// edges at k, plus the slope across the disc.
@@ -228,12 +261,14 @@ struct Ctx<'a, W: ?Sized> {
 }
 
 impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
-    fn new(env: &'a W, graph: &'a RouteGraph, route: &Route, w: f64) -> Self {
+    fn new(env: &'a W, graph: &'a RouteGraph, route: &Route, w: f64, margin: f64) -> Self {
         let nodes: Vec<_> = route.nodes.iter().filter_map(|&v| graph.node(v)).collect();
         let pos: Vec<DVec3> = nodes.iter().map(|n| n.position).collect();
         let centres = pos.iter().map(|p| p.truncate()).collect();
-        let rho =
-            nodes.iter().map(|n| (n.radius_m - w).min(n.margin_m).clamp(0.0, n.radius_m)).collect();
+        let rho = nodes
+            .iter()
+            .map(|n| disc_radius(n.radius_m, w, margin).min(n.margin_m).clamp(0.0, n.radius_m))
+            .collect();
         let gp = graph.params();
         let cap = gp.max_step_m + gp.height_tolerance_m;
         let reach = (0..nodes.len())
@@ -249,7 +284,7 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
             })
             .collect();
         let risers: Vec<_> = (0..pos.len().saturating_sub(1))
-            .map(|k| riser_portal(graph, route, k, pos[k], pos[k + 1], w))
+            .map(|k| riser_portal(graph, route, k, pos[k], pos[k + 1], w, margin))
             .collect();
         let across = (0..pos.len())
             .map(|k| {
@@ -258,7 +293,7 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
                     .flatten()
                     .find_map(|e| risers.get(e).copied().flatten())?;
                 let t = (r - l).try_normalize()?;
-                Some((t, (nodes[k].radius_m - w).max(0.0)))
+                Some((t, disc_radius(nodes[k].radius_m, w, margin)))
             })
             .collect();
         Self { env, graph, pos, centres, rho, reach, risers, across }
@@ -352,6 +387,7 @@ fn riser_portal(
     a: DVec3,
     b: DVec3,
     w: f64,
+    margin: f64,
 ) -> Option<(DVec2, DVec2)> {
     let edge = graph.edge(*route.edges.get(k)?)?;
     if edge.kind != EdgeKind::Step {
@@ -366,7 +402,10 @@ fn riser_portal(
         return None;
     }
     let t = (n1 - n0) / len;
-    let (p, q) = (n0 + w * t, n1 - w * t);
+    // The nosing's ends are the flight's sides: keep the margin from them where the flight
+    // is wide enough, as on the level (the half-width less what `disc_radius` keeps).
+    let keep = 0.5 * len - disc_radius(0.5 * len, w, margin);
+    let (p, q) = (n0 + keep * t, n1 - keep * t);
     let u = (b - a).truncate();
     Some(if u.perp_dot(p - a.truncate()) >= u.perp_dot(q - a.truncate()) { (p, q) } else { (q, p) })
 }

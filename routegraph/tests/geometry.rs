@@ -88,6 +88,64 @@ fn an_l_corridor_route_is_within_a_few_percent_of_the_true_shortest_path() {
 }
 
 #[test]
+fn the_trajectory_keeps_its_margin_off_the_walls_where_the_way_allows() {
+    // L corridors from just wider than the body to wide: S^0 keeps the half-width plus the
+    // margin where there is room, and where there is not, half the slack (the middle half
+    // of the way); never less than the half-width.
+    let margin = routegraph::DEFAULT_MARGIN_M;
+    for width in [0.7, 0.9, 1.2, 1.6, 2.4] {
+        let w = l_corridor(8.0, 8.0, width);
+        let g = graph(&w);
+        let (s, t) = (DVec2::new(0.6, width / 2.0), DVec2::new(8.0 - width / 2.0, 7.4));
+        for profile in [Profile::adult(), Profile::wheelchair()] {
+            let r = profile.half_width_m;
+            if width / 2.0 < r + 0.02 {
+                continue;
+            }
+            let p = plan(&w, &g, s.extend(0.0), t.extend(0.0), &profile).expect("route");
+            let slack = width / 2.0 - r;
+            let want = r + margin.min(0.5 * slack);
+            // the lattice and the discs' polygon approximation cost up to ~3 cm
+            // Along the legs, away from the inner corner: the route's nodes there have the
+            // corridor's clearance, and the line keeps its margin. (At the corner the route
+            // itself hugs it, nodes just wider than the body, and the line keeps half
+            // their slack.)
+            let corner = DVec2::new(8.0 - width, width);
+            for (q, &c) in p.trajectory.points.iter().zip(&p.trajectory.clearance_m) {
+                let (q, far) = (q.truncate(), 1.0 + width);
+                let on_leg = q.distance(corner) > far && q.distance(s) > 0.5 && q.distance(t) > 0.5;
+                assert!(
+                    !on_leg || c >= want - 0.03,
+                    "{} in {width} m: clearance {c} at {q}, want {want}",
+                    profile.name
+                );
+            }
+            let m = p.trajectory.min_clearance_m();
+            assert!(m >= r - 0.01, "{} in {width} m: clearance {m} < half-width", profile.name);
+        }
+    }
+}
+
+#[test]
+fn disc_radius_keeps_the_margin_or_the_middle_half() {
+    use routegraph::disc_radius;
+    for &w in &[0.2, 0.275, 0.4] {
+        for &margin in &[0.0, 0.1, 0.15, 0.3] {
+            for k in 0..100 {
+                let radius = k as f64 * 0.02;
+                let rho = disc_radius(radius, w, margin);
+                let slack = (radius - w).max(0.0);
+                assert!(rho >= 0.0 && rho <= slack + 1e-12, "{radius} {w} {margin}: {rho}");
+                assert!(rho >= 0.5 * slack - 1e-12, "{radius} {w} {margin}: {rho}");
+                if radius >= w && slack >= 2.0 * margin {
+                    assert!((rho - (radius - w - margin)).abs() < 1e-12);
+                }
+            }
+        }
+    }
+}
+
+#[test]
 fn a_door_narrower_than_the_body_blocks_it_and_a_wider_one_does_not() {
     let (a, b) = (DVec3::new(1.5, 1.5, 0.0), DVec3::new(6.5, 1.5, 0.0));
     // 0.75 m: the adult passes, the wheelchair (0.8 m) does not.
