@@ -34,6 +34,8 @@ const FADE: f64 = 0.6;
 
 const VIOLATION: [u8; 3] = [215, 25, 30];
 const WARNING: [u8; 3] = [235, 140, 0];
+/// Chosen: purple, as the scene's pins for findings the scan cannot decide.
+const CANNOT_TELL: [u8; 3] = [120, 40, 170];
 const ROUTE: [u8; 3] = [30, 90, 220];
 const LEFT_FOOT: [u8; 3] = [20, 150, 60];
 const RIGHT_FOOT: [u8; 3] = [150, 40, 170];
@@ -312,7 +314,11 @@ fn draw_evaluation(plan: &mut Plan, t: &Traced, lo: f64, hi: f64) {
         if !inside(at) {
             continue;
         }
-        let colour = if f.severity == Severity::Violation { VIOLATION } else { WARNING };
+        let colour = match f.severity {
+            Severity::Violation => VIOLATION,
+            Severity::CannotTell => CANNOT_TELL,
+            _ => WARNING,
+        };
         plan.ring(at.truncate(), 0.25, 4.0, colour);
         plan.number(at.truncate() + DVec2::new(0.28, 0.28), n + 1, 3, colour);
     }
@@ -367,11 +373,7 @@ fn is_about_body(f: &Finding) -> bool {
 }
 
 fn severity_name(s: Severity) -> &'static str {
-    match s {
-        Severity::Info => "info",
-        Severity::Warning => "warning",
-        Severity::Violation => "violation",
-    }
+    s.label()
 }
 
 /// A profile name as a file-name part: letters, digits and `_` only.

@@ -59,6 +59,9 @@ pub struct Evaluation {
     pub violations: usize,
     /// Findings of severity warning.
     pub warnings: usize,
+    /// Findings the scan cannot decide (severity `cannot_tell`), counted apart.
+    #[serde(default)]
+    pub cannot_tell: usize,
     /// Every finding, in criterion order.
     pub findings: Vec<Finding>,
     /// Computing time per stage (s), in order: `route`, `walk`, `criteria`, then each
@@ -354,6 +357,7 @@ impl Evaluator {
             turns_over_30: figure("walk/turns over 30 deg").map(|f| f.measured as usize),
             violations: count(Severity::Violation),
             warnings: count(Severity::Warning),
+            cannot_tell: count(Severity::CannotTell),
             findings,
             seconds,
         };

@@ -7,15 +7,32 @@ use crate::rules::{tolerance, Limit};
 
 /// How bad a finding is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "snake_case")]
 pub enum Severity {
     /// A figure (steps, length, the narrowest place), no judgement.
     Info,
     /// A near miss (at a limit within the measurement tolerance), a guidance value missed,
     /// or a concern derived from the body (it brushes a wall).
     Warning,
-    /// A rule broken.
+    /// Cannot tell at this scan quality: the measured value is within its expanded
+    /// uncertainty of the limit ([`crate::uncertainty`]); the finding's
+    /// `needed_uncertainty` says what resolution would decide it. Counted apart from
+    /// violations and warnings.
+    CannotTell,
+    /// A rule broken: beyond the limit by more than the expanded uncertainty.
     Violation,
+}
+
+impl Severity {
+    /// The word used in reports: `info`, `warning`, `cannot tell`, `violation`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Severity::Info => "info",
+            Severity::Warning => "warning",
+            Severity::CannotTell => "cannot tell",
+            Severity::Violation => "violation",
+        }
+    }
 }
 
 /// One finding: a rule or measure, its measured value and limit, and where.
@@ -26,10 +43,20 @@ pub struct Finding {
     pub rule: String,
     /// The document and clause, or how the figure is measured.
     pub source: String,
-    /// Info, warning or violation.
+    /// Info, warning, cannot tell or violation.
     pub severity: Severity,
     /// The measured value, in `unit`.
     pub measured: f64,
+    /// Standard uncertainty of `measured` (one standard deviation, in `unit`), for
+    /// measured values; `null` for counts and figures that are not measured on the scan.
+    /// Verdicts use `COVERAGE_K` (2) times it; how each is estimated is in
+    /// `docs/uncertainty.md`.
+    #[serde(default)]
+    pub uncertainty: Option<f64>,
+    /// For a `cannot_tell` finding: the standard uncertainty a scan would need to decide it
+    /// (`|measured − limit| / 2`, in `unit`).
+    #[serde(default)]
+    pub needed_uncertainty: Option<f64>,
     /// The limit it is compared with, in `unit`; `null` for figures.
     pub limit: Option<f64>,
     /// Unit of `measured` and `limit`: `m`, `deg`, `s`, `count`, `bool`.
@@ -57,6 +84,8 @@ impl Finding {
             source: source.to_string(),
             severity: Severity::Info,
             measured,
+            uncertainty: None,
+            needed_uncertainty: None,
             limit: None,
             unit: unit.to_string(),
             location: location.to_array(),
@@ -80,6 +109,8 @@ impl Finding {
             source: limit.source.to_string(),
             severity,
             measured,
+            uncertainty: None,
+            needed_uncertainty: None,
             limit: Some(limit_value),
             unit: unit.to_string(),
             location: location.to_array(),
@@ -92,6 +123,42 @@ impl Finding {
     pub fn with_element(mut self, element: impl Into<String>) -> Finding {
         self.element = Some(element.into());
         self
+    }
+
+    /// Sets the standard uncertainty of the measured value (a non-finite one is left out).
+    /// On a `cannot_tell` finding that does not say so yet, it also sets
+    /// `needed_uncertainty` and says in the message why the scan cannot tell.
+    pub fn with_uncertainty(mut self, u: f64) -> Finding {
+        use crate::uncertainty::{needed_uncertainty, COVERAGE_K};
+        self.uncertainty = u.is_finite().then_some(u.max(0.0));
+        if let (Severity::CannotTell, None, Some(limit), Some(u)) =
+            (self.severity, self.needed_uncertainty, self.limit, self.uncertainty)
+        {
+            let need = needed_uncertainty(self.measured, limit);
+            self.needed_uncertainty = Some(need);
+            let (scale, unit) =
+                if self.unit == "m" { (1000.0, "mm") } else { (1.0, self.unit.as_str()) };
+            self.message = format!(
+                "{}: cannot tell at this scan quality (±{:.1} {unit} at 2u of a limit {:.1} {unit} away); deciding needs an uncertainty of {:.1} {unit} or less",
+                self.message,
+                COVERAGE_K * u * scale,
+                (self.measured - limit).abs() * scale,
+                need * scale
+            );
+        }
+        self
+    }
+
+    /// `measured ± k·u` in the finding's unit for messages: `12.0 ± 0.8 mm` for metres
+    /// shown in millimetres (`scale` 1000, `unit` "mm").
+    pub fn plus_minus(measured: f64, u: f64, scale: f64, unit: &str, decimals: usize) -> String {
+        format!(
+            "{:.*} ± {:.*} {unit}",
+            decimals,
+            measured * scale,
+            decimals,
+            crate::uncertainty::COVERAGE_K * u * scale
+        )
     }
 
     /// True for a violation.
@@ -109,16 +176,18 @@ pub enum Bound {
     AtLeast,
 }
 
-/// Judges `measured` against `limit` (same unit) with a measurement tolerance `tol`:
-/// `None` when it complies or misses by no more than `tol` (a scan cannot show a breach
-/// smaller than its own error, so a value at the limit is not reported as a fault),
-/// `Some(Violation)` beyond.
+/// Judges `measured` against `limit` (same unit) with an expanded uncertainty `tol`
+/// (`COVERAGE_K` standard uncertainties, see [`crate::uncertainty`]): `Some(Violation)`
+/// beyond the limit by more than `tol`, `Some(CannotTell)` within `tol` of it on either
+/// side (a scan cannot show a breach smaller than its own error, nor rule one out), `None`
+/// when it complies by more than `tol`.
 pub fn judge(measured: f64, limit: f64, bound: Bound, tol: f64) -> Option<Severity> {
-    let excess = match bound {
-        Bound::AtMost => measured - limit,
-        Bound::AtLeast => limit - measured,
-    };
-    (excess.is_finite() && excess > tol).then_some(Severity::Violation)
+    use crate::uncertainty::{verdict, Verdict, COVERAGE_K};
+    match verdict(measured, tol / COVERAGE_K, limit, bound) {
+        Verdict::Violation => Some(Severity::Violation),
+        Verdict::CannotTell => Some(Severity::CannotTell),
+        Verdict::Complies => None,
+    }
 }
 
 /// A slope (rise over run) in degrees.

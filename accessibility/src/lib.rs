@@ -43,15 +43,17 @@ pub mod profile;
 pub mod report;
 pub mod rules;
 pub mod seconds;
+pub mod uncertainty;
 
 pub use audit::audit_stairs_and_ramps;
 pub use context::Context;
 pub use criteria::{default_criteria, whole_building_criteria, Criterion};
 pub use error::{Error, Result};
 pub use evaluation::{evaluate, Evaluation, Evaluator, Outcome};
-pub use finding::{Finding, Severity};
+pub use finding::{Bound, Finding, Severity};
 pub use many::{evaluate_many, Blocking, BuildingTable, Pair, Row};
 pub use profile::{Profile, ProfileKind, StairPattern};
 pub use report::text_summary;
 pub use rules::{Limit, Limits, RuleSet};
 pub use seconds::Seconds;
+pub use uncertainty::{verdict, Verdict, COVERAGE_K};

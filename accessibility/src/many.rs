@@ -54,6 +54,9 @@ pub struct Row {
     pub violations: usize,
     /// Warnings found.
     pub warnings: usize,
+    /// Findings the scan cannot decide.
+    #[serde(default)]
+    pub cannot_tell: usize,
     /// The first violation: what blocks the way when not reachable.
     pub blocking: Option<Blocking>,
     /// The evaluation failed on bad input (a point off every surface): why.
@@ -73,6 +76,7 @@ impl Row {
                 path_length_m: e.path_length_m,
                 violations: e.violations,
                 warnings: e.warnings,
+                cannot_tell: e.cannot_tell,
                 blocking: e.first_violation().map(|f| Blocking {
                     rule: f.rule.clone(),
                     location: f.location,
@@ -89,6 +93,7 @@ impl Row {
                 path_length_m: None,
                 violations: 0,
                 warnings: 0,
+                cannot_tell: 0,
                 blocking: None,
                 error: Some(err.to_string()),
                 seconds,

@@ -52,9 +52,17 @@ pub fn text_summary(e: &Evaluation) -> String {
     if !figures.is_empty() {
         let _ = writeln!(s, "  {}", figures.join(", "));
     }
-    let _ = writeln!(s, "  {} violations, {} warnings", e.violations, e.warnings);
+    let _ = write!(s, "  {} violations, {} warnings", e.violations, e.warnings);
+    if e.cannot_tell > 0 {
+        let _ = write!(s, ", {} cannot tell at this scan quality", e.cannot_tell);
+    }
+    s.push('\n');
     for f in e.findings.iter().filter(|f| f.severity >= Severity::Warning) {
-        let tag = if f.severity == Severity::Violation { "VIOLATION" } else { "warning" };
+        let tag = match f.severity {
+            Severity::Violation => "VIOLATION",
+            Severity::CannotTell => "CANNOT TELL",
+            _ => "warning",
+        };
         let [x, y, z] = f.location;
         let _ = writeln!(s, "  {tag} {}: {} at ({x:.2}, {y:.2}, {z:.2})", f.rule, f.message);
     }

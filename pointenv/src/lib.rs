@@ -10,6 +10,7 @@
 
 pub mod cloud;
 pub mod error;
+pub mod fit;
 pub mod io;
 pub mod model;
 pub mod query;
@@ -19,5 +20,6 @@ pub use cloud::PointCloud;
 pub use error::{Error, Result};
 pub use model::{EnvironmentBuilder, EnvironmentModel, PointClass, Ramp, Region, Segment, Stair};
 pub use query::{
-    Cylinder, ObstacleQuery, RegionHit, RegionId, Support, SurfaceSample, WalkSurface,
+    Cylinder, ObstacleQuery, RegionHit, RegionId, ScanQuality, Support, SurfaceColumn,
+    SurfaceEvidence, SurfaceSample, WalkSurface,
 };

@@ -103,3 +103,64 @@ pub trait ObstacleQuery {
     /// point; `max_radius` when none is nearer.
     fn segment_clearance(&self, a: DVec3, b: DVec3, max_radius: f64) -> f64;
 }
+
+/// One column of measured walk surface: where, how high, from how many raw points.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SurfaceColumn {
+    /// Horizontal position: the mean of the column's points (m).
+    pub xy: DVec2,
+    /// Height: the mean of the raw points of the column's walk surface within the asked
+    /// height band (m).
+    pub z: f64,
+    /// Raw points behind it (1 for a surface that is not a scan).
+    pub points: u32,
+}
+
+/// How well the scan resolves the walk surface around a place: what a criterion needs to
+/// say how far its measurement can be trusted.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ScanQuality {
+    /// Root mean square residual of the column heights about a local plane fit (m): the
+    /// surface's own noise at the model's resolution. 0 for an exact surface.
+    pub surface_rms_m: f64,
+    /// The scanner's range noise estimated from it: `surface_rms_m · sqrt(points per
+    /// column)` (a column height averages that many raw points). 0 for an exact surface.
+    pub range_noise_m: f64,
+    /// Columns of walk surface in the disk.
+    pub columns: usize,
+    /// Raw points per m² on the walk surface in the disk.
+    pub density_per_m2: f64,
+    /// Share of the walk-surface columns in the disk that were scanned (the others were
+    /// bridged over a blind spot), 0–1.
+    pub scanned_fraction: f64,
+    /// The column at the centre was bridged (no point of its own).
+    pub bridged: bool,
+    /// Side of the model's voxels (m).
+    pub voxel_m: f64,
+    /// Side of the model's columns (m): the horizontal resolution of a height.
+    pub column_m: f64,
+}
+
+/// What the walk surface's measurement rests on: its columns and their noise. The built
+/// [`EnvironmentModel`](crate::EnvironmentModel) answers from its scan; an exact surface (a
+/// mesh, a BIM model) returns its heights with one point each and a zero noise.
+pub trait SurfaceEvidence {
+    /// Appends to `out` the walk-surface columns whose centres lie within `radius` of
+    /// `centre`, each with its height within `z_min..=z_max` (columns with no walk surface
+    /// in that band are left out).
+    fn surface_columns(
+        &self,
+        centre: DVec2,
+        radius: f64,
+        z_min: f64,
+        z_max: f64,
+        out: &mut Vec<SurfaceColumn>,
+    );
+
+    /// Horizontal spacing of the columns (m): the resolution of a height.
+    fn column_size(&self) -> f64;
+
+    /// How well the surface within `radius` of `at.xy` and near `at.z` (±0.1 m) is
+    /// resolved; `None` when there is too little surface there for a plane.
+    fn scan_quality(&self, at: DVec3, radius: f64) -> Option<ScanQuality>;
+}

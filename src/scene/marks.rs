@@ -30,6 +30,8 @@ pub(crate) fn severity_colour(s: Severity) -> [f32; 4] {
     match s {
         Severity::Violation => [0.68, 0.01, 0.012, 1.0],
         Severity::Warning => [0.83, 0.26, 0.0, 1.0],
+        // Chosen: purple, apart from the warm colours of judgements and the blue of figures.
+        Severity::CannotTell => [0.30, 0.05, 0.55, 1.0],
         Severity::Info => [0.05, 0.30, 0.55, 1.0],
     }
 }

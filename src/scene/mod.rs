@@ -182,10 +182,11 @@ pub fn scene_glb(
     let skin = b.material("body", [0.80, 0.55, 0.40, 1.0]);
     let start = b.material("start", [0.01, 0.40, 0.05, 1.0]);
     let goal = b.material("goal", [0.05, 0.05, 0.05, 1.0]);
-    let pins = [Severity::Info, Severity::Warning, Severity::Violation].map(|s| {
-        let m = b.material(&format!("finding {s:?}").to_lowercase(), marks::severity_colour(s));
-        marks::pin_mesh(&mut b, &format!("finding {s:?}").to_lowercase(), FINDING_PIN_M, m)
-    });
+    let pins =
+        [Severity::Info, Severity::Warning, Severity::CannotTell, Severity::Violation].map(|s| {
+            let m = b.material(&format!("finding {s:?}").to_lowercase(), marks::severity_colour(s));
+            marks::pin_mesh(&mut b, &format!("finding {s:?}").to_lowercase(), FINDING_PIN_M, m)
+        });
     let start_pin = marks::pin_mesh(&mut b, "start", PLACE_PIN_M, start);
     let goal_pin = marks::pin_mesh(&mut b, "goal", PLACE_PIN_M, goal);
     let stop_pin = marks::pin_mesh(&mut b, "stop", PLACE_PIN_M, refused);

@@ -134,7 +134,7 @@
       'way ' + fmt(e.path_length_m, 'm', 1),
       'walk ' + fmt(e.walk_time_s, 's', 1),
       'narrowest ' + fmt(e.min_clear_width_m, 'm', 2),
-      e.violations + ' violations, ' + e.warnings + ' warnings',
+      e.violations + ' violations, ' + e.warnings + ' warnings' + (e.cannot_tell ? ', ' + e.cannot_tell + ' cannot tell at this scan quality' : ''),
     ].join(' · ');
     listFindings(i);
   }
@@ -144,8 +144,9 @@
     list.textContent = '';
     const e = evaluation(i);
     const order = e.findings.map((f, j) => j);
-    const rank = { violation: 0, warning: 1, info: 2 };
-    order.sort((a, b) => rank[e.findings[a].severity] - rank[e.findings[b].severity] || a - b);
+    const rank = { violation: 0, cannot_tell: 1, warning: 2, info: 3 };
+    const r = (f) => (f.severity in rank ? rank[f.severity] : 4);
+    order.sort((a, b) => r(e.findings[a]) - r(e.findings[b]) || a - b);
     order.forEach((j, n) => {
       const f = e.findings[j];
       const li = document.createElement('li');
@@ -157,9 +158,9 @@
       b.setAttribute('aria-label', f.severity + ' ' + (n + 1) + ': ' + f.message + '. Show it in the view.');
       b.innerHTML = '<span class="num"></span><span class="sev"></span> <span class="msg"></span>';
       b.querySelector('.num').textContent = (n + 1) + '.';
-      b.querySelector('.sev').textContent = f.severity;
+      b.querySelector('.sev').textContent = f.severity === 'cannot_tell' ? 'cannot tell' : f.severity;
       b.querySelector('.sev').classList.add(f.severity);
-      b.querySelector('.msg').textContent = f.message + ' (' + x.toFixed(1) + ', ' + y.toFixed(1) + ', ' + z.toFixed(1) + ')';
+      b.querySelector('.msg').textContent = f.message + (f.uncertainty != null && !/±/.test(f.message) ? ' (± ' + (2 * f.uncertainty).toPrecision(2) + ' ' + f.unit + ', 2u)' : '') + ' (' + x.toFixed(1) + ', ' + y.toFixed(1) + ', ' + z.toFixed(1) + ')';
       b.addEventListener('click', () => showFinding(j));
       li.appendChild(b);
       list.appendChild(li);

@@ -6,6 +6,7 @@ use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, Bound, Finding};
 use crate::rules::tolerance;
+use crate::uncertainty::COVERAGE_K;
 use pointenv::ObstacleQuery;
 
 /// Nodes across the route within this distance (m) of a route node count for its passage.
@@ -224,7 +225,7 @@ impl Criterion for ClearWidth {
                     format!("{what} {:.0} mm wide: passes", m * 1000.0),
                 ),
             };
-            out.push(f.with_element(element));
+            out.push(f.with_uncertainty(tolerance::WIDTH_M / COVERAGE_K).with_element(element));
         }
         let need = ctx.profile.width_m();
         if ctx.profile.footprint_m.is_some() && w < need {

@@ -1,49 +1,263 @@
-//! Level changes on the route that are not part of a stair: single steps, and thresholds
-//! too low for the route graph to see.
+//! Level changes on the route that are not part of a stair: single steps, small steps and
+//! thresholds too low for the route graph to see, each measured as an edge between two
+//! fitted surfaces with its uncertainty ([`edges`](super::edges)), and objects on the floor
+//! told apart from changes of level.
 
-use glam::DVec3;
-use pointenv::WalkSurface;
+use glam::{DVec2, DVec3};
+use pointenv::{SurfaceEvidence, WalkSurface};
 
+use super::edges::{fit_edge, EdgeFit};
 use super::stairs::route_flights;
 use super::Criterion;
 use crate::context::Context;
-use crate::finding::{judge, Bound, Finding};
+use crate::finding::{Bound, Finding, Severity};
 use crate::rules::tolerance;
+use crate::uncertainty::{needed_uncertainty, verdict, Verdict, COVERAGE_K};
 
-/// One sample of the surface under the route.
+/// A sample of the route for [`surface_changes`]: a place on the walk surface and the
+/// walking direction there.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ProfileSample {
-    /// Distance along the trajectory (m, horizontal).
+pub struct RouteSample {
+    /// Distance along the route (m, horizontal).
     pub along_m: f64,
-    /// The point on the surface.
-    pub point: DVec3,
-    /// The surface is level there (its region slopes less than 1°). Bridged columns are
-    /// left out of the profile.
-    pub level: bool,
+    /// The place, on the surface.
+    pub at: DVec3,
+    /// The walking direction (unit, horizontal).
+    pub dir: DVec2,
 }
 
-/// The walk surface under the target trajectory every half voxel (m): the column heights
-/// of the model, not the regions' planes, so a threshold of a centimetre shows.
-pub fn threshold_profile(ctx: &Context) -> Vec<ProfileSample> {
+/// What a change of the surface is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChangeKind {
+    /// One level to another across the walking direction.
+    Step,
+    /// A raised strip across the whole width (a threshold).
+    Threshold,
+    /// Something standing on part of the width: an object on the floor, not a level change.
+    Relief,
+}
+
+/// A change of the walk surface found on the route.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceChange {
+    /// What it is.
+    pub kind: ChangeKind,
+    /// Its height (m): the step's offset (absolute), the threshold's mean height, the
+    /// object's highest column.
+    pub height_m: f64,
+    /// Standard uncertainty of the height (m).
+    pub uncertainty_m: f64,
+    /// Where.
+    pub at: DVec3,
+    /// For relief: its length along and width across the walking direction (m).
+    pub size_m: (f64, f64),
+    /// The measurement it rests on (for pictures).
+    pub fit: EdgeFit,
+}
+
+/// What [`surface_changes`] finds along a route.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RouteSurface {
+    /// The changes, highest first, one per place.
+    pub changes: Vec<SurfaceChange>,
+    /// The largest expanded uncertainty (`COVERAGE_K · u`, m) of a step measured on the
+    /// route, and where: a level change smaller than it could go unseen there.
+    pub worst_resolution: Option<(f64, DVec3)>,
+}
+
+/// Changes closer than this (m) are one place: a threshold's two edges, or a change and
+/// the fits around it whose far ends reach over it. Chosen: one side's reach plus the gap
+/// (0.7 m), the farthest a fit can see an edge from.
+const MERGE_M: f64 = super::edges::REACH_M + super::edges::STEP_GAP_M;
+
+/// A ridge must stand this many standard uncertainties above the floor to be there.
+/// Chosen: 3, not `COVERAGE_K`: the ridge is the highest of ~12 bins, and the highest of
+/// 12 noise means passes 2σ about a quarter of the time, 3σ about 2 % of it.
+const RIDGE_SIGMAS: f64 = 3.0;
+
+/// Changes lower than this are not reported, however well measured (m). Chosen: 1 mm, a
+/// fifth of the smallest limit (Japan's 5 mm) and the report's rounding (0.1 mm) ten
+/// times over; an exact surface has float noise far below it.
+pub const MIN_CHANGE_M: f64 = 0.001;
+
+/// Changes of the surface along `samples` (in route order, about one column apart), in the
+/// height band `±band_m` around each sample: steps lower than `max_step_m` (higher ones are
+/// the route graph's step edges), thresholds and objects. A change is kept only when it is
+/// there beyond its noise (more than `COVERAGE_K` standard uncertainties).
+pub fn surface_changes<E: SurfaceEvidence + ?Sized>(
+    env: &E,
+    samples: &[RouteSample],
+    band_m: f64,
+    max_step_m: f64,
+) -> RouteSurface {
+    let mut buf = Vec::new();
+    let fits: Vec<Option<EdgeFit>> =
+        samples.iter().map(|s| fit_edge(env, s.at, s.dir, band_m, &mut buf)).collect();
+    let mut worst: Option<(f64, DVec3)> = None;
+    for f in fits.iter().flatten() {
+        if let Some(s) = f.step {
+            let r = COVERAGE_K * s.uncertainty_m;
+            if worst.is_none_or(|w| r > w.0) {
+                worst = Some((r, f.at));
+            }
+        }
+    }
+    let ridge_at = |f: &EdgeFit| {
+        f.ridge.filter(|r| {
+            r.height_m > RIDGE_SIGMAS * r.uncertainty_m
+                && r.height_m >= MIN_CHANGE_M
+                && r.height_m < max_step_m
+        })
+    };
+    let step_at = |f: &EdgeFit| {
+        f.step.filter(|s| {
+            s.offset_m.abs() > COVERAGE_K * s.uncertainty_m
+                && s.offset_m.abs() >= MIN_CHANGE_M
+                && s.offset_m.abs() < max_step_m
+                && s.consistent
+        })
+    };
+    let mut found: Vec<SurfaceChange> = Vec::new();
+    // Ridges: per run of samples that see one, the sample where it stands highest.
+    for run in runs(samples, &fits, |f| ridge_at(f).is_some()) {
+        let best = run
+            .iter()
+            .filter_map(|&i| fits[i].as_ref().and_then(|f| ridge_at(f).map(|r| (i, r))))
+            .max_by(|a, b| a.1.height_m.total_cmp(&b.1.height_m));
+        let Some((i, r)) = best else { continue };
+        let Some(fit) = fits[i].clone() else { continue };
+        let at = fit.at + (fit.dir * r.at_u_m).extend(0.0);
+        let change = if r.across_whole_width {
+            SurfaceChange {
+                kind: ChangeKind::Threshold,
+                height_m: r.height_m,
+                uncertainty_m: r.uncertainty_m,
+                at,
+                size_m: (r.length_m, r.width_m),
+                fit,
+            }
+        } else {
+            SurfaceChange {
+                kind: ChangeKind::Relief,
+                height_m: r.top_m,
+                uncertainty_m: r.uncertainty_m,
+                at,
+                size_m: (r.length_m, r.width_m),
+                fit,
+            }
+        };
+        found.push(change);
+    }
+    // Steps: per run of one sign, the sample whose two fits are cleanest (the edge within
+    // the gap; a fit whose side reaches over the edge sees a tilted plane and an offset of
+    // the other sign beyond it, a run of its own).
+    let up = runs(samples, &fits, |f| step_at(f).is_some_and(|s| s.offset_m > 0.0));
+    let down = runs(samples, &fits, |f| step_at(f).is_some_and(|s| s.offset_m < 0.0));
+    for run in up.into_iter().chain(down) {
+        let best = run
+            .iter()
+            .filter_map(|&i| fits[i].as_ref().and_then(|f| step_at(f).map(|s| (i, s))))
+            .min_by(|a, b| a.1.rms_m.total_cmp(&b.1.rms_m));
+        let Some((i, s)) = best else { continue };
+        let Some(fit) = fits[i].clone() else { continue };
+        // The cleanest sample's noise is the lowest of the run by choice: its uncertainty
+        // is scaled up to the run's median noise, so that the choice does not shrink it.
+        let mut rms: Vec<f64> = run
+            .iter()
+            .filter_map(|&k| fits[k].as_ref().and_then(|f| f.step).map(|s| s.rms_m))
+            .collect();
+        rms.sort_by(f64::total_cmp);
+        let median = rms.get(rms.len() / 2).copied().unwrap_or(s.rms_m);
+        let scale = if s.rms_m > 0.0 { (median / s.rms_m).max(1.0) } else { 1.0 };
+        found.push(SurfaceChange {
+            kind: ChangeKind::Step,
+            height_m: s.offset_m.abs(),
+            uncertainty_m: s.uncertainty_m * scale,
+            at: fit.at,
+            size_m: (0.0, 0.0),
+            fit,
+        });
+    }
+    RouteSurface { changes: merge(found), worst_resolution: worst }
+}
+
+/// Runs of consecutive samples (no more than 1.5 sample spacings apart) where `pred` holds.
+fn runs(
+    samples: &[RouteSample],
+    fits: &[Option<EdgeFit>],
+    pred: impl Fn(&EdgeFit) -> bool,
+) -> Vec<Vec<usize>> {
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    let mut last: Option<(usize, f64)> = None;
+    let spacing = samples
+        .windows(2)
+        .map(|w| w[1].along_m - w[0].along_m)
+        .filter(|d| *d > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    for (i, f) in fits.iter().enumerate() {
+        if !f.as_ref().is_some_and(&pred) {
+            continue;
+        }
+        let d = samples[i].along_m;
+        match last {
+            Some((_, ld)) if d - ld <= 1.5 * spacing.min(1.0) + 1e-9 => {
+                if let Some(r) = out.last_mut() {
+                    r.push(i);
+                }
+            }
+            _ => out.push(vec![i]),
+        }
+        last = Some((i, d));
+    }
+    out
+}
+
+/// One change per place: the highest first (a threshold's edges seen as steps are lower
+/// than the threshold; the fits that reach over a step see less than the step), and of
+/// equal ones thresholds, then objects, then steps.
+fn merge(mut v: Vec<SurfaceChange>) -> Vec<SurfaceChange> {
+    let rank = |k: ChangeKind| match k {
+        ChangeKind::Threshold => 0,
+        ChangeKind::Relief => 1,
+        ChangeKind::Step => 2,
+    };
+    v.sort_by(|a, b| b.height_m.total_cmp(&a.height_m).then(rank(a.kind).cmp(&rank(b.kind))));
+    let mut out: Vec<SurfaceChange> = Vec::new();
+    for c in v {
+        if out.iter().all(|o| o.at.truncate().distance(c.at.truncate()) > MERGE_M) {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// The route's samples for [`surface_changes`]: the target trajectory every column, on
+/// the measured surface, leaving out bridged columns (no measured height) and stair
+/// treads (the stair criteria judge those).
+pub fn route_samples(ctx: &Context) -> Vec<RouteSample> {
     let Some(plan) = ctx.plan else { return Vec::new() };
     let pts = &plan.trajectory.points;
-    let step = ctx.model.voxel_size() * 0.5;
+    let step = ctx.model.voxel_size();
+    let treads: Vec<u32> = ctx.model.stairs().iter().flat_map(|s| s.treads.clone()).collect();
     let mut out = Vec::new();
     let mut along = 0.0;
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
         let len = (b - a).truncate().length();
+        let Some(dir) = (b - a).truncate().try_normalize() else { continue };
         let n = (len / step).ceil().max(1.0) as usize;
         for k in 0..n {
             let t = k as f64 / n as f64;
             let p = a.lerp(b, t);
-            // Bridged columns take the region's plane, not a measured height: left out.
+            // Chosen: 5 cm, the height a trajectory point may sit off the surface.
             if let Some(s) = ctx.model.support(p.truncate(), p.z, 0.05).filter(|s| !s.bridged) {
-                let level = ctx.model.region(s.region).is_some_and(|r| r.slope_deg < 1.0);
-                out.push(ProfileSample {
+                if treads.contains(&s.region) {
+                    continue;
+                }
+                out.push(RouteSample {
                     along_m: along + t * len,
-                    point: DVec3::new(p.x, p.y, s.z),
-                    level,
+                    at: DVec3::new(p.x, p.y, s.z),
+                    dir,
                 });
             }
         }
@@ -52,147 +266,23 @@ pub fn threshold_profile(ctx: &Context) -> Vec<ProfileSample> {
     out
 }
 
-/// A level change found on the surface profile.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Bump {
-    height_m: f64,
-    at: DVec3,
-    ridge: bool,
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-/// Ridges (thresholds) and small steps on the profile: each sample against the median
-/// height 0.2–0.6 m before and after it, all on level surfaces.
-fn bumps(
-    profile: &[ProfileSample],
-    detect_m: f64,
-    detect_step_m: f64,
-    max_step_m: f64,
-) -> Vec<Bump> {
-    const NEAR: f64 = 0.2;
-    const FAR: f64 = 0.6;
-    const MAX_RIDGE_M: f64 = 0.5;
-    let n = profile.len();
-    let mut ridge = vec![f64::NAN; n];
-    let mut step = vec![f64::NAN; n];
-    let (mut lo, mut hi) = (0usize, 0usize);
-    for i in 0..n {
-        let d = profile[i].along_m;
-        while lo < n && profile[lo].along_m < d - FAR {
-            lo += 1;
-        }
-        while hi < n && profile[hi].along_m <= d + FAR {
-            hi += 1;
-        }
-        if !profile[i].level {
-            continue;
-        }
-        let win = &profile[lo..hi];
-        if win.iter().any(|s| !s.level) {
-            continue;
-        }
-        let mut left: Vec<f64> =
-            win.iter().filter(|s| s.along_m < d - NEAR).map(|s| s.point.z).collect();
-        let mut right: Vec<f64> =
-            win.iter().filter(|s| s.along_m > d + NEAR).map(|s| s.point.z).collect();
-        if left.len() < 4 || right.len() < 4 {
-            continue;
-        }
-        let (bl, br) = (median(&mut left), median(&mut right));
-        ridge[i] = profile[i].point.z - bl.max(br);
-        step[i] = (br - bl).abs();
-    }
-    let mut out = Vec::new();
-    // Ridges: runs of samples above both sides, at most 0.5 m long, two samples or more.
-    let mut i = 0;
-    while i < n {
-        if !(ridge[i] > detect_m) {
-            i += 1;
-            continue;
-        }
-        let s = i;
-        while i < n && ridge[i] > detect_m * 0.5 {
-            i += 1;
-        }
-        let run = s..i;
-        let len = profile[i - 1].along_m - profile[s].along_m;
-        if run.len() >= 2 && len <= MAX_RIDGE_M {
-            let top = run.clone().map(|k| ridge[k]).fold(0.0, f64::max);
-            let (sum, cnt, at) = run.clone().filter(|&k| ridge[k] >= 0.5 * top).fold(
-                (0.0, 0usize, profile[s].point),
-                |(sm, c, at), k| {
-                    let at = if ridge[k] >= top { profile[k].point } else { at };
-                    (sm + ridge[k], c + 1, at)
-                },
-            );
-            out.push(Bump { height_m: sum / cnt.max(1) as f64, at, ridge: true });
-        }
-    }
-    // Small steps (below the graph's step threshold): the largest difference of a run.
-    let mut i = 0;
-    while i < n {
-        if !(step[i] > detect_step_m && step[i] < max_step_m) || ridge[i] > detect_m * 0.5 {
-            i += 1;
-            continue;
-        }
-        let s = i;
-        while i < n && step[i] > detect_step_m && !(ridge[i] > detect_m * 0.5) {
-            i += 1;
-        }
-        if i - s >= 3 {
-            let (k, h) =
-                (s..i).map(|k| (k, step[k])).fold((s, 0.0), |b, x| if x.1 > b.1 { x } else { b });
-            out.push(Bump { height_m: h, at: profile[k].point, ridge: false });
-        }
-    }
-    merge(out)
-}
-
-/// Bumps closer than this (m) are one place: a threshold's two edges, or a threshold and
-/// the dip of the windows around it.
-const MERGE_M: f64 = 0.5;
-
-/// One bump per place, the highest; ridges first.
-fn merge(mut v: Vec<Bump>) -> Vec<Bump> {
-    v.sort_by(|a, b| b.ridge.cmp(&a.ridge).then(b.height_m.total_cmp(&a.height_m)));
-    let mut out: Vec<Bump> = Vec::new();
-    for b in v {
-        if out.iter().all(|o| o.at.truncate().distance(b.at.truncate()) > MERGE_M) {
-            out.push(b);
-        }
-    }
-    out
-}
-
 /// Level changes off the stairs: the route's step edges that no flight owns (single steps,
-/// kerbs), and thresholds and small steps read from the surface profile under the route
-/// (the route graph joins surfaces less than 3 cm apart without a step edge, and the model
-/// keeps a 12 mm threshold in the floor's region: only the column heights show it).
-#[derive(Debug, Clone, Copy)]
-pub struct LevelChanges {
-    /// Ridges on the surface profile lower than this are noise (m). 7 mm: on the scanned
-    /// synthetic office (3 mm range noise, 5 cm voxels) level floors show ridges of up to
-    /// 6.5 mm. ADA's 6.4 mm and Japan's 5 mm changes are therefore below what a scan of
-    /// this quality resolves; only a step edge of the graph shows them.
-    pub detect_m: f64,
-    /// Small steps (one level to another, below the graph's step threshold) on the
-    /// profile lower than this are noise (m): the medians either side differ by up to
-    /// 6 mm on level floors near a threshold.
-    pub detect_step_m: f64,
-}
+/// kerbs), and thresholds and small steps measured on the surface under the route (the
+/// route graph joins surfaces less than 3 cm apart without a step edge). Each is judged
+/// with its uncertainty: a violation only beyond the limit by more than `COVERAGE_K`
+/// standard uncertainties, "cannot tell" within them.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LevelChanges;
 
-impl Default for LevelChanges {
-    fn default() -> Self {
-        LevelChanges { detect_m: 0.007, detect_step_m: 0.01 }
-    }
+/// The height band around the route read for small changes (m): the route graph's step
+/// threshold plus 2 cm (chosen: room for the noise of the higher side).
+fn band(max_step_m: f64) -> f64 {
+    max_step_m + 0.02
 }
 
 impl LevelChanges {
-    fn judge(&self, ctx: &Context, h: f64, at: DVec3, what: &str, out: &mut Vec<Finding>) {
+    #[allow(clippy::too_many_arguments)]
+    fn judge(&self, ctx: &Context, h: f64, u: f64, at: DVec3, what: &str, out: &mut Vec<Finding>) {
         let lim = ctx.limits();
         let l = &lim.level_change;
         let bevel = lim
@@ -205,31 +295,53 @@ impl LevelChanges {
                 }
             })
             .unwrap_or_default();
-        match judge(h, l.value, Bound::AtMost, tolerance::HEIGHT_M) {
-            Some(sev) => out.push(
-                Finding::against(
+        let pm = Finding::plus_minus(h, u, 1000.0, "mm", 1);
+        let f = match verdict(h, u, l.value, Bound::AtMost) {
+            Verdict::Violation => Finding::against(
+                l,
+                Severity::Violation,
+                h,
+                l.value,
+                "m",
+                at,
+                format!("{what} of {pm}{bevel}"),
+            ),
+            Verdict::CannotTell => {
+                let need = needed_uncertainty(h, l.value);
+                let mut f = Finding::against(
                     l,
-                    sev,
+                    Severity::CannotTell,
                     h,
                     l.value,
                     "m",
                     at,
-                    format!("{what} of {:.1} mm{bevel}", h * 1000.0),
-                )
-                .with_element(what.to_string()),
-            ),
-            None => out.push(
+                    format!(
+                        "{what} of {pm}: cannot tell at this scan quality against {:.1} mm; \
+                         deciding needs a height uncertainty of {:.1} mm or less (denser or \
+                         less noisy points here)",
+                        l.value * 1000.0,
+                        need * 1000.0
+                    ),
+                );
+                f.needed_uncertainty = Some(need);
+                f
+            }
+            Verdict::Complies => {
+                // Chosen: a change under half the limit is not worth a line of the report.
+                if h < 0.5 * l.value {
+                    return;
+                }
                 Finding::info(
                     "route/level change",
-                    "surface profile under the route",
+                    "surface fits either side of the edge",
                     h,
                     "m",
                     at,
-                    format!("{what} of {:.1} mm: within {}", h * 1000.0, l.rule),
+                    format!("{what} of {pm}: within {}", l.rule),
                 )
-                .with_element(what.to_string()),
-            ),
-        }
+            }
+        };
+        out.push(f.with_uncertainty(u).with_element(what.to_string()));
     }
 }
 
@@ -244,29 +356,102 @@ impl Criterion for LevelChanges {
         }
         let owned: Vec<u32> = route_flights(ctx).into_iter().flat_map(|f| f.edges).collect();
         let ids = ctx.plan.map(|p| p.route.edges.as_slice()).unwrap_or_default();
+        let mut buf = Vec::new();
         for &eid in ids {
             let Some(e) = ctx.graph.edge(eid) else { continue };
             if !e.is_step() || owned.contains(&eid) {
                 continue;
             }
-            // Between two level regions their mean heights are the most accurate; where one
-            // slopes (the side of a ramp) only the graph's step height at the edge is.
-            let h = match (ctx.model.region(e.regions[0]), ctx.model.region(e.regions[1])) {
-                (Some(a), Some(b)) if a.slope_deg < 1.0 && b.slope_deg < 1.0 => {
-                    (a.height_m - b.height_m).abs()
+            let (Some(a), Some(b)) = (ctx.graph.node(e.a), ctx.graph.node(e.b)) else {
+                continue;
+            };
+            let at = (a.position + b.position) * 0.5;
+            // The step measured across its edge: two planes fitted either side. Where that
+            // fails (too few columns either side), the regions' heights, with the method's
+            // validated accuracy as the uncertainty.
+            let dir = (b.position - a.position).truncate();
+            let measured = fit_edge(ctx.model, at, dir, e.step_m * 0.5 + 0.05, &mut buf)
+                .and_then(|f| f.step)
+                .filter(|s| s.consistent && s.offset_m.abs() > 0.5 * e.step_m);
+            let (h, u) = match measured {
+                Some(s) => (s.offset_m.abs(), s.uncertainty_m),
+                None => {
+                    let h = match (ctx.model.region(e.regions[0]), ctx.model.region(e.regions[1])) {
+                        (Some(a), Some(b)) if a.slope_deg < 1.0 && b.slope_deg < 1.0 => {
+                            (a.height_m - b.height_m).abs()
+                        }
+                        _ => e.step_m,
+                    };
+                    (h, tolerance::HEIGHT_M)
                 }
-                _ => e.step_m,
             };
-            let at = match (ctx.graph.node(e.a), ctx.graph.node(e.b)) {
-                (Some(a), Some(b)) => (a.position + b.position) * 0.5,
-                _ => ctx.from,
-            };
-            self.judge(ctx, h, at, "single step", out);
+            self.judge(ctx, h, u, at, "single step", out);
         }
         let max_step = ctx.graph.params().step_min_m;
-        for b in bumps(&threshold_profile(ctx), self.detect_m, self.detect_step_m, max_step) {
-            let what = if b.ridge { "threshold" } else { "level change" };
-            self.judge(ctx, b.height_m, b.at, what, out);
+        let found = surface_changes(ctx.model, &route_samples(ctx), band(max_step), max_step);
+        let l = &ctx.limits().level_change;
+        if let Some((r, at)) = found.worst_resolution {
+            let f = if r >= l.value {
+                let mut f = Finding::against(
+                    l,
+                    Severity::CannotTell,
+                    r,
+                    l.value,
+                    "m",
+                    at,
+                    format!(
+                        "level changes up to {:.1} mm could go unseen here: the scan's noise \
+                         hides a change at the {:.1} mm limit; deciding needs a height \
+                         uncertainty of {:.1} mm or less",
+                        r * 1000.0,
+                        l.value * 1000.0,
+                        l.value / COVERAGE_K * 1000.0 / 2.0
+                    ),
+                );
+                f.needed_uncertainty = Some(l.value / COVERAGE_K / 2.0);
+                f
+            } else {
+                Finding::info(
+                    "route/level change resolution",
+                    "largest expanded uncertainty of the step fits along the route",
+                    r,
+                    "m",
+                    at,
+                    format!(
+                        "the scan resolves level changes of {:.1} mm or more along the route",
+                        r * 1000.0
+                    ),
+                )
+            };
+            out.push(f.with_uncertainty(r / COVERAGE_K));
+        }
+        for c in found.changes {
+            match c.kind {
+                ChangeKind::Threshold => {
+                    self.judge(ctx, c.height_m, c.uncertainty_m, c.at, "threshold", out)
+                }
+                ChangeKind::Step => {
+                    self.judge(ctx, c.height_m, c.uncertainty_m, c.at, "level change", out)
+                }
+                ChangeKind::Relief => out.push(
+                    Finding::info(
+                        "route/relief",
+                        "column heights above the fitted floor, on part of the width",
+                        c.height_m,
+                        "m",
+                        c.at,
+                        format!(
+                            "object or relief on the floor, {:.2} m along × {:.2} m across, \
+                             {} high: not a change of level",
+                            c.size_m.0,
+                            c.size_m.1,
+                            Finding::plus_minus(c.height_m, c.uncertainty_m, 1000.0, "mm", 0)
+                        ),
+                    )
+                    .with_uncertainty(c.uncertainty_m)
+                    .with_element("relief"),
+                ),
+            }
         }
     }
 }

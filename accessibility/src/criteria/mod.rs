@@ -2,6 +2,7 @@
 
 mod body_clearance;
 mod clear_width;
+mod edges;
 mod level_changes;
 mod ramps;
 mod reachability;
@@ -15,7 +16,11 @@ mod walk_figures;
 
 pub use body_clearance::{capsules, min_body_clearance, BodyClearance, Capsule};
 pub use clear_width::{narrow_places, passage_widths, ClearWidth, NarrowPlace};
-pub use level_changes::{threshold_profile, LevelChanges, ProfileSample};
+pub use edges::{fit_edge, EdgeFit, RidgeFit, StepFit};
+pub use level_changes::{
+    route_samples, surface_changes, ChangeKind, LevelChanges, RouteSample, RouteSurface,
+    SurfaceChange,
+};
 pub use ramps::{trimmed_slopes_deg, Ramps};
 pub use reachability::{describe_stop, Reachability, StopDescription};
 pub use refusal::{blockers, refusal_reason, Blocker};
@@ -65,7 +70,7 @@ pub fn default_criteria() -> Vec<Box<dyn Criterion>> {
         Box::new(BodyClearance::default()),
         Box::new(ToeClearance),
         Box::new(ClearWidth),
-        Box::new(LevelChanges::default()),
+        Box::new(LevelChanges),
         Box::new(Slopes),
         Box::new(Ramps::default()),
         Box::new(Stairs::default()),

@@ -7,6 +7,7 @@ use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, ratio, slope_deg, Bound, Finding};
 use crate::rules::{ada2010, tolerance, Limit, Limits};
+use crate::uncertainty::COVERAGE_K;
 
 /// One sloped run as the criteria judge it.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,6 +49,7 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
                     ratio(sl.value)
                 ),
             )
+            .with_uncertainty(tolerance::SLOPE_DEG / COVERAGE_K)
             .with_element(el.clone()),
         );
     }
@@ -64,6 +66,7 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
                     run.location,
                     format!("{el}: rises {:.0} mm in one run", rise * 1000.0),
                 )
+                .with_uncertainty(tolerance::HEIGHT_M / COVERAGE_K)
                 .with_element(el.clone()),
             );
         }
@@ -81,6 +84,7 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
                     run.location,
                     format!("{el}: {:.0} mm wide", w * 1000.0),
                 )
+                .with_uncertainty(tolerance::WIDTH_M / COVERAGE_K)
                 .with_element(el.clone()),
             );
         }
@@ -98,6 +102,7 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
                     run.location,
                     format!("{el}: cross slope {:.2}°", cs.abs()),
                 )
+                .with_uncertainty(tolerance::SLOPE_DEG / COVERAGE_K)
                 .with_element(el.clone()),
             );
         }
@@ -166,6 +171,7 @@ fn judge_model_ramp(ctx: &Context, ramp: &Ramp, out: &mut Vec<Finding>) {
                         landing.length_m * 1000.0
                     ),
                 )
+                .with_uncertainty(tolerance::LENGTH_M / COVERAGE_K)
                 .with_element(format!("ramp {} landing {k}", ramp.id)),
             );
         }

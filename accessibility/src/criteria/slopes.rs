@@ -6,6 +6,7 @@ use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, ratio, slope_deg, Bound, Finding};
 use crate::rules::{ada2010, tolerance};
+use crate::uncertainty::COVERAGE_K;
 
 /// Running and cross slopes of the walking surfaces the route crosses, judged region by
 /// region from each region's fitted plane (a whole-region fit: node-level gradients carry
@@ -65,6 +66,7 @@ impl Criterion for Slopes {
                                 ratio(running)
                             ),
                         )
+                        .with_uncertainty(tolerance::SLOPE_DEG / COVERAGE_K)
                         .with_element(format!("region {region}")),
                     );
                 }
@@ -82,6 +84,7 @@ impl Criterion for Slopes {
                             at,
                             format!("cross slope {m:.2}° ({}) on region {region}", ratio(cross)),
                         )
+                        .with_uncertainty(tolerance::SLOPE_DEG / COVERAGE_K)
                         .with_element(format!("region {region}")),
                     );
                 }

@@ -8,6 +8,7 @@ use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, Bound, Finding, Severity};
 use crate::rules::{tolerance, Limit};
+use crate::uncertainty::COVERAGE_K;
 
 /// Step edges closer than this (m, horizontally) belong to one flight when no stair is in
 /// the model (two goings: a flight's nosings are a going apart).
@@ -213,6 +214,10 @@ fn check(
     let tol = tread_tolerance(what, flight);
     if let Some(mut sev) = judge(v, limit.value, bound, tol) {
         if guidance {
+            // Guidance is advisory: a value the scan cannot decide against it is no line.
+            if sev == Severity::CannotTell {
+                return;
+            }
             sev = Severity::Warning;
         }
         let cmp = if bound == Bound::AtMost { "above" } else { "below" };
@@ -230,6 +235,7 @@ fn check(
                     limit.value * 1000.0
                 ),
             )
+            .with_uncertainty(tol / COVERAGE_K)
             .with_element(format!("{flight} {what} {i}")),
         );
     }
@@ -303,6 +309,7 @@ pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
                     at,
                     format!("{name} {what} differ by {:.0} mm", spread * 1000.0),
                 )
+                .with_uncertainty(tol / COVERAGE_K)
                 .with_element(format!("{name} {what}")),
             );
         }
@@ -322,6 +329,9 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
         {
             let Some(l) = limit else { continue };
             if let Some(sev) = judge(s.width_m, l.value, Bound::AtLeast, tolerance::WIDTH_M) {
+                if guidance && sev == Severity::CannotTell {
+                    break;
+                }
                 let sev = if guidance { Severity::Warning } else { sev };
                 out.push(
                     Finding::against(
@@ -338,6 +348,7 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
                             if guidance { " guidance" } else { " minimum" }
                         ),
                     )
+                    .with_uncertainty(tolerance::WIDTH_M / COVERAGE_K)
                     .with_element(format!("{name} width")),
                 );
                 break;
@@ -361,6 +372,7 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
                     l.value * 1000.0
                 ),
             )
+            .with_uncertainty(tolerance::HEIGHT_M / COVERAGE_K)
             .with_element(name.clone()),
         );
     }
@@ -384,6 +396,7 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
                         need * 1000.0
                     ),
                 )
+                .with_uncertainty(tolerance::LENGTH_M / COVERAGE_K)
                 .with_element(format!("{name} {} landing", landing.end)),
             );
         }

@@ -8,6 +8,7 @@ use crate::context::Context;
 use crate::finding::{judge, Bound, Finding, Severity};
 use crate::profile::ProfileKind;
 use crate::rules::tolerance;
+use crate::uncertainty::COVERAGE_K;
 
 /// A corner: the trajectory turns by more than this (degrees) within two points either
 /// side (about 0.7 m).
@@ -91,7 +92,9 @@ impl Criterion for TurningSpace {
         let chair = ctx.profile.kind == ProfileKind::Wheelchair;
         for (p, what) in turning_places(ctx) {
             let d = free_diameter(ctx, p);
-            let missed = judge(d, l.value, Bound::AtLeast, tolerance::WIDTH_M);
+            // A diameter the scan cannot decide is reported as a figure, as one that passes.
+            let missed = judge(d, l.value, Bound::AtLeast, tolerance::WIDTH_M)
+                .filter(|s| *s == Severity::Violation);
             let sev = match missed {
                 Some(_) if chair => Severity::Warning,
                 _ => Severity::Info,
@@ -113,6 +116,7 @@ impl Criterion for TurningSpace {
                         if missed.is_some() { " (too small)" } else { "" }
                     ),
                 )
+                .with_uncertainty(tolerance::WIDTH_M / COVERAGE_K)
                 .with_element(what),
             );
         }

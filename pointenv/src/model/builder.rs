@@ -185,7 +185,7 @@ impl EnvironmentBuilder {
         }
         let (lo, hi) = bounds(points);
         let grid = VoxelGrid::covering(lo, hi, self.voxel_size)?;
-        let (q, keys) = voxel::downsample(points, &grid);
+        let (q, keys, counts) = voxel::downsample(points, &grid);
         drop(finite);
         let columns = Columns::from_sorted_keys(&keys);
         drop(keys);
@@ -354,6 +354,7 @@ impl EnvironmentBuilder {
             params: *self,
             grid,
             q,
+            counts,
             normals,
             class,
             regions,

@@ -3,6 +3,7 @@
 mod bridge;
 mod builder;
 mod contacts;
+mod evidence;
 mod features;
 mod grow;
 mod layers;
@@ -84,6 +85,8 @@ pub struct EnvironmentModel {
     params: EnvironmentBuilder,
     grid: VoxelGrid,
     q: Vec<DVec3>,
+    /// Input points averaged into each point of Q.
+    counts: Vec<u32>,
     normals: Vec<DVec3>,
     class: Vec<PointClass>,
     regions: Vec<Region>,
@@ -105,6 +108,13 @@ impl EnvironmentModel {
     /// Q: the downsampled points, in voxel-key order.
     pub fn q(&self) -> &[DVec3] {
         &self.q
+    }
+
+    /// How many input points each point of Q averages (its voxel's count): a column's
+    /// height is the count-weighted mean of its points, which is the mean of the raw points
+    /// even when a floor straddles two voxels of one column.
+    pub fn point_counts(&self) -> &[u32] {
+        &self.counts
     }
 
     /// Unit normal of each point of Q (up for floors).

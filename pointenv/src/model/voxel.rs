@@ -100,18 +100,21 @@ pub(crate) fn unpack_column(c: u64) -> (u64, u64) {
 }
 
 /// Downsample `points` (all finite, all inside `grid`) to one centroid per voxel, in key
-/// order. Returns the points and their keys.
-pub(crate) fn downsample(points: &[DVec3], grid: &VoxelGrid) -> (Vec<DVec3>, Vec<u64>) {
+/// order. Returns the points, their keys and how many input points each averages (the
+/// weights that make a column's height the mean of its raw points, see
+/// [`EnvironmentModel::point_counts`](super::EnvironmentModel::point_counts)).
+pub(crate) fn downsample(points: &[DVec3], grid: &VoxelGrid) -> (Vec<DVec3>, Vec<u64>, Vec<u32>) {
     let keyed = sorted_by_voxel(points, grid);
 
     // Split the sorted keys into chunks on run boundaries and average each chunk in parallel.
     let chunk_starts = run_aligned_chunks(&keyed, rayon::current_num_threads() * 8);
-    let parts: Vec<(Vec<DVec3>, Vec<u64>)> = chunk_starts
+    let parts: Vec<(Vec<DVec3>, Vec<u64>, Vec<u32>)> = chunk_starts
         .par_windows(2)
         .map(|w| {
             let slice = &keyed[w[0]..w[1]];
             let mut out = Vec::new();
             let mut keys = Vec::new();
+            let mut counts = Vec::new();
             let mut i = 0;
             while i < slice.len() {
                 let key = slice[i].0;
@@ -124,18 +127,21 @@ pub(crate) fn downsample(points: &[DVec3], grid: &VoxelGrid) -> (Vec<DVec3>, Vec
                 }
                 out.push(sum / f64::from(n));
                 keys.push(key);
+                counts.push(n);
             }
-            (out, keys)
+            (out, keys, counts)
         })
         .collect();
     let total: usize = parts.iter().map(|p| p.0.len()).sum();
     let mut q = Vec::with_capacity(total);
     let mut keys = Vec::with_capacity(total);
-    for (p, k) in parts {
+    let mut counts = Vec::with_capacity(total);
+    for (p, k, c) in parts {
         q.extend(p);
         keys.extend(k);
+        counts.extend(c);
     }
-    (q, keys)
+    (q, keys, counts)
 }
 
 /// `(voxel key, point index)` pairs sorted by key.
@@ -314,8 +320,9 @@ mod tests {
             DVec3::new(0.01, 0.01, 1.01),
         ];
         let grid = VoxelGrid::covering(DVec3::ZERO, DVec3::splat(1.1), 0.05).unwrap();
-        let (q, keys) = downsample(&pts, &grid);
+        let (q, keys, counts) = downsample(&pts, &grid);
         assert_eq!(q.len(), 3);
+        assert_eq!(counts, vec![2, 1, 1]);
         assert!((q[0] - DVec3::splat(0.02)).length() < 1e-12);
         assert!(keys.windows(2).all(|w| w[0] < w[1]));
         let cols = Columns::from_sorted_keys(&keys);

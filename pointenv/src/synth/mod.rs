@@ -149,7 +149,7 @@
 mod accel;
 mod geometry;
 mod office;
-mod prng;
+pub(crate) mod prng;
 mod scanner;
 mod slab;
 mod spec;
