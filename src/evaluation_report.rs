@@ -144,11 +144,12 @@ pub fn write_report_with(
             let [x, y, z] = f.location;
             let _ = writeln!(
                 text,
-                "  {:>2}. [{}] {} at ({x:.2}, {y:.2}, {z:.2}): {}",
+                "  {:>2}. [{}] {} at ({x:.2}, {y:.2}, {z:.2}): {}{}",
                 n + 1,
                 severity_name(f.severity),
                 f.rule,
-                f.message
+                f.message,
+                f.uncertainty_note()
             );
         }
         text.push('\n');

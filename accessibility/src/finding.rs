@@ -161,6 +161,22 @@ impl Finding {
         )
     }
 
+    /// ` (±X mm at 2u)` for a finding with an uncertainty whose message does not give it
+    /// already, for summaries; empty otherwise.
+    pub fn uncertainty_note(&self) -> String {
+        match self.uncertainty {
+            Some(u) if !self.message.contains('±') => {
+                let (scale, unit, d) = match self.unit.as_str() {
+                    "m" => (1000.0, "mm", 1),
+                    "deg" => (1.0, "°", 2),
+                    other => (1.0, other, 3),
+                };
+                format!(" (±{:.*} {unit} at 2u)", d, crate::uncertainty::COVERAGE_K * u * scale)
+            }
+            _ => String::new(),
+        }
+    }
+
     /// True for a violation.
     pub fn is_violation(&self) -> bool {
         self.severity == Severity::Violation

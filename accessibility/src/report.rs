@@ -64,7 +64,13 @@ pub fn text_summary(e: &Evaluation) -> String {
             _ => "warning",
         };
         let [x, y, z] = f.location;
-        let _ = writeln!(s, "  {tag} {}: {} at ({x:.2}, {y:.2}, {z:.2})", f.rule, f.message);
+        let _ = writeln!(
+            s,
+            "  {tag} {}: {}{} at ({x:.2}, {y:.2}, {z:.2})",
+            f.rule,
+            f.message,
+            f.uncertainty_note()
+        );
     }
     s
 }

@@ -56,6 +56,14 @@ fn violations<'a>(e: &'a Evaluation, rule: &'a str) -> impl Iterator<Item = &'a 
     e.findings.iter().filter(move |f| f.severity == Severity::Violation && f.rule == rule)
 }
 
+/// A violation's expanded uncertainty (2u) is smaller than its margin beyond the limit.
+fn assert_within_margin(f: &Finding) {
+    let u = f.uncertainty.unwrap_or_else(|| panic!("no uncertainty: {f:#?}"));
+    let limit = f.limit.unwrap_or_else(|| panic!("no limit: {f:#?}"));
+    let margin = (f.measured - limit).abs();
+    assert!(accessibility::COVERAGE_K * u < margin, "2u {} vs margin {margin}: {f:#?}", 2.0 * u);
+}
+
 fn near(f: &Finding, p: [f64; 3], d: f64) -> bool {
     DVec3::from_array(f.location).distance(DVec3::from_array(p)) <= d
 }
@@ -79,6 +87,7 @@ fn the_0_75_m_door_is_found_at_the_door_with_its_width() {
         assert_eq!(v.len(), 1, "{rules:?}: {:#?}", e.findings);
         assert!(near(v[0], door.centre, 0.5), "{:?} vs {:?}", v[0].location, door.centre);
         assert!((v[0].measured - door.clear_width).abs() <= 0.01, "{}", v[0].measured);
+        assert_within_margin(v[0]);
         let w = e.min_clear_width_m.expect("width");
         assert!((w - door.clear_width).abs() <= 0.01, "{w}");
     }
@@ -95,6 +104,7 @@ fn the_12_mm_threshold_is_found_at_room_s3() {
         assert_eq!(v.len(), 1, "{rules:?}: {:#?}", e.findings);
         assert!(near(v[0], door.centre, 0.5), "{:?} vs {:?}", v[0].location, door.centre);
         assert!((v[0].measured - door.threshold_height).abs() <= 0.01, "{}", v[0].measured);
+        assert_within_margin(v[0]);
         // The 1.0 m door passes both rule sets.
         assert_eq!(violations(&e, rules.limits().door_width.rule).count(), 0);
     }
@@ -122,6 +132,7 @@ fn the_steep_ramp_is_found_with_its_slope() {
         assert_eq!(v.len(), 1, "{rules:?}: {:#?}", e.findings);
         assert!((v[0].measured - truth.slope_deg).abs() <= 0.5, "{}", v[0].measured);
         assert!(inside(v[0], truth.min, truth.max, 0.5), "{:?}", v[0].location);
+        assert_within_margin(v[0]);
     }
 }
 

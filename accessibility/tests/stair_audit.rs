@@ -73,8 +73,20 @@ fn of<'a>(e: &'a Evaluation, rule: &'a str, s: Severity) -> impl Iterator<Item =
     e.findings.iter().filter(move |f| f.rule == rule && f.severity == s)
 }
 
-/// The ADA riser and tread violations of `e`, each within 1 cm of the truth.
+/// A violation's expanded uncertainty (2u) is smaller than its margin beyond the limit.
+fn assert_within_margin(f: &Finding) {
+    let u = f.uncertainty.unwrap_or_else(|| panic!("no uncertainty: {f:#?}"));
+    let limit = f.limit.unwrap_or_else(|| panic!("no limit: {f:#?}"));
+    let margin = (f.measured - limit).abs();
+    assert!(accessibility::COVERAGE_K * u < margin, "2u {} vs margin {margin}: {f:#?}", 2.0 * u);
+}
+
+/// The ADA riser and tread violations of `e`, each within 1 cm of the truth, each with an
+/// uncertainty smaller than its margin.
 fn assert_stair_faults(o: &Office, e: &Evaluation) {
+    for rule in ["ada2010/504.2 tread depth", "ada2010/504.2 riser height"] {
+        of(e, rule, Severity::Violation).for_each(assert_within_margin);
+    }
     let stair = &o.truth.stair;
     let riser = stair.riser_heights.iter().copied().fold(0.0, f64::max);
     let who = &e.profile;
