@@ -124,7 +124,7 @@ pub fn write_report_with(
     options: &ReportOptions,
 ) -> Result<Vec<PathBuf>, ReportError> {
     create_dir(dir)?;
-    remove_old_pictures(dir, &["plan_", "stick_"])?;
+    remove_old_pictures(dir, &["plan_", "stick_", "edge_"])?;
     let mut written = Vec::new();
 
     let all: Vec<&Evaluation> = evaluations.iter().map(|t| t.evaluation).collect();
@@ -173,6 +173,7 @@ pub fn write_report_with(
             written.push(path);
         }
         written.extend(write_stick_pictures(dir, &name, model, t)?);
+        written.extend(write_edge_profiles(dir, &name, model, t)?);
     }
     if options.scene {
         written.extend(write_scene_and_viewer(dir, model, evaluations, &storeys)?);
@@ -368,6 +369,33 @@ fn write_stick_pictures(
     Ok(written)
 }
 
+/// A height profile across the edge (`edge_<profile>_<n>.svg`, `n` the finding's number on
+/// the plan) for each level-change finding the scan flags or cannot decide.
+fn write_edge_profiles(
+    dir: &Path,
+    name: &str,
+    model: &EnvironmentModel,
+    t: &Traced,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let mut written = Vec::new();
+    for (n, f) in marked_findings(t.evaluation).iter().enumerate() {
+        let level =
+            matches!(f.element.as_deref(), Some("threshold" | "level change" | "single step"));
+        if !level || f.severity < Severity::CannotTell {
+            continue;
+        }
+        let Some(fit) = crate::edge_profile::fit_across(model, DVec3::from_array(f.location))
+        else {
+            continue;
+        };
+        let title = format!("{}. [{}] {}", n + 1, severity_name(f.severity), f.message);
+        let path = dir.join(format!("edge_{name}_{}.svg", n + 1));
+        write_file(&path, crate::edge_profile::profile_svg(&fit, &title).as_bytes())?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
 /// Findings measured on the moving body rather than on the building.
 fn is_about_body(f: &Finding) -> bool {
     f.rule.contains("toe") || f.rule.contains("body")
@@ -382,7 +410,7 @@ fn file_stem(name: &str) -> String {
     name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect()
 }
 
-/// Remove the PNG pictures of an earlier report (names starting with one of `prefixes`),
+/// Remove the PNG and SVG pictures of an earlier report (names starting with one of `prefixes`),
 /// so a folder never mixes two runs' pictures; nothing else in the folder is touched.
 fn remove_old_pictures(dir: &Path, prefixes: &[&str]) -> Result<(), ReportError> {
     let err = |e: std::io::Error| ReportError::Write {
@@ -392,7 +420,8 @@ fn remove_old_pictures(dir: &Path, prefixes: &[&str]) -> Result<(), ReportError>
     for entry in std::fs::read_dir(dir).map_err(err)? {
         let path = entry.map_err(err)?.path();
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        if name.ends_with(".png") && prefixes.iter().any(|p| name.starts_with(p)) {
+        let picture = name.ends_with(".png") || name.ends_with(".svg");
+        if picture && prefixes.iter().any(|p| name.starts_with(p)) {
             std::fs::remove_file(&path).map_err(err)?;
         }
     }

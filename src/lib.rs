@@ -17,6 +17,7 @@ pub use gait;
 pub use pointenv;
 pub use routegraph;
 
+pub mod edge_profile;
 pub mod evaluation_report;
 pub mod plan;
 pub mod report;

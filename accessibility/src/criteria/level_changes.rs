@@ -231,14 +231,23 @@ fn merge(mut v: Vec<SurfaceChange>) -> Vec<SurfaceChange> {
     out
 }
 
-/// The route's samples for [`surface_changes`]: the target trajectory every column, on
-/// the measured surface, leaving out bridged columns (no measured height) and stair
-/// treads (the stair criteria judge those).
+/// The route's samples for [`surface_changes`]: the target trajectory every two columns
+/// (a step's clean fits span ±(gap − half a column), 15 cm, so one sample always falls
+/// there), on the measured surface. Left out: bridged columns (no measured height), and
+/// places whose fits would reach onto a stair tread or a surface steeper than 1:20 (ADA
+/// 405.1: a ramp), whose junctions with the floor are kinks, not level changes, and are
+/// judged by the stair and ramp criteria.
 pub fn route_samples(ctx: &Context) -> Vec<RouteSample> {
     let Some(plan) = ctx.plan else { return Vec::new() };
     let pts = &plan.trajectory.points;
-    let step = ctx.model.voxel_size();
+    let step = 2.0 * ctx.model.voxel_size();
     let treads: Vec<u32> = ctx.model.stairs().iter().flat_map(|s| s.treads.clone()).collect();
+    // 1:20 (ADA 405.1) plus the slope tolerance of the plane fits.
+    let ramp_deg = crate::finding::slope_deg(crate::rules::ada2010::RUNNING_SLOPE)
+        + crate::finding::SLOPE_TOL_DEG;
+    let excluded =
+        |r: u32| treads.contains(&r) || ctx.model.region(r).is_some_and(|g| g.slope_deg > ramp_deg);
+    let reach = super::edges::REACH_M;
     let mut out = Vec::new();
     let mut along = 0.0;
     for w in pts.windows(2) {
@@ -250,16 +259,19 @@ pub fn route_samples(ctx: &Context) -> Vec<RouteSample> {
             let t = k as f64 / n as f64;
             let p = a.lerp(b, t);
             // Chosen: 5 cm, the height a trajectory point may sit off the surface.
-            if let Some(s) = ctx.model.support(p.truncate(), p.z, 0.05).filter(|s| !s.bridged) {
-                if treads.contains(&s.region) {
-                    continue;
-                }
-                out.push(RouteSample {
-                    along_m: along + t * len,
-                    at: DVec3::new(p.x, p.y, s.z),
-                    dir,
-                });
+            let Some(s) = ctx.model.support(p.truncate(), p.z, 0.05).filter(|s| !s.bridged) else {
+                continue;
+            };
+            // The surface under the window's ends and middles, ahead and behind.
+            let near_excluded = [-reach, -reach / 2.0, 0.0, reach / 2.0, reach].iter().any(|&u| {
+                ctx.model
+                    .support(p.truncate() + dir * u, s.z, 0.1)
+                    .is_some_and(|q| excluded(q.region))
+            });
+            if near_excluded {
+                continue;
             }
+            out.push(RouteSample { along_m: along + t * len, at: DVec3::new(p.x, p.y, s.z), dir });
         }
         along += len;
     }
