@@ -163,6 +163,10 @@ pub struct ModelSummary {
     pub graph_edges: Option<usize>,
     /// Seconds per stage, in order: `read`, the model's stages, `graph`.
     pub seconds: serde_json::Map<String, serde_json::Value>,
+    /// The process's peak resident memory (bytes) when the summary was made, where the
+    /// system tells it (Linux: `VmHWM` in `/proc/self/status`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_rss_bytes: Option<u64>,
 }
 
 impl ModelSummary {
@@ -200,6 +204,7 @@ impl ModelSummary {
             stairs: model.stairs().iter().map(|st| StairSummary::new(model, st)).collect(),
             ramps: model.ramps().iter().map(RampSummary::new).collect(),
             graph_nodes: None,
+            peak_rss_bytes: peak_rss_bytes(),
             graph_edges: None,
             seconds,
         }
@@ -209,4 +214,15 @@ impl ModelSummary {
 fn round(v: f64, digits: i32) -> f64 {
     let k = 10f64.powi(digits);
     (v * k).round() / k
+}
+
+/// The process's peak resident set size (bytes), or `None` where `/proc/self/status` does
+/// not tell it (not Linux).
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 =
+        line.trim_start_matches("VmHWM:").trim().trim_end_matches("kB").trim().parse().ok()?;
+    // The kernel reports kibibytes.
+    Some(kib * 1024)
 }

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::bridge::{self, Ctx, Footprint, Union};
 use super::grow::{self, CoarseHeights, GrowParams, Grown, SurfaceHeights, NONE};
+use super::lattice;
 use super::layers::Layers;
 use super::obstacles::{self, ObstacleGrid};
 use super::plane::PlaneFit;
@@ -173,7 +174,7 @@ impl EnvironmentBuilder {
         let mut clock = Clock::start();
 
         progress("voxel");
-        let finite: Option<Vec<DVec3>> = if cloud.positions.iter().all(|p| p.is_finite()) {
+        let finite: Option<Vec<DVec3>> = if cloud.positions.par_iter().all(|p| p.is_finite()) {
             None
         } else {
             Some(cloud.positions.iter().copied().filter(|p| p.is_finite()).collect())
@@ -184,7 +185,9 @@ impl EnvironmentBuilder {
             return Err(Error::TooFewPoints { points: points.len(), needed: MIN_POINTS });
         }
         let (lo, hi) = bounds(points);
-        let grid = VoxelGrid::covering(lo, hi, self.voxel_size)?;
+        // A cloud that is already a grid gets voxels around its points, not through them.
+        let phase = lattice::phase(points, self.voxel_size);
+        let grid = VoxelGrid::covering_aligned(lo, hi, self.voxel_size, phase)?;
         let (q, keys) = voxel::downsample(points, &grid);
         drop(finite);
         let columns = Columns::from_sorted_keys(&keys);
@@ -221,10 +224,11 @@ impl EnvironmentBuilder {
             grow::refine(&columns, &grid, &layers, &mut grown, &mut owner, &gp, &q);
         }
         // A region emptied by refining keeps its id, with no layer; later stages skip it.
-        let coarse = SurfaceHeights {
-            coarse: CoarseHeights::build(&columns, &layers, (0.5 / grid.size).ceil() as u64),
-            fine: CoarseHeights::build(&columns, &layers, 2),
-        };
+        let (coarse, fine) = rayon::join(
+            || CoarseHeights::build(&columns, &layers, (0.5 / grid.size).ceil() as u64),
+            || CoarseHeights::build(&columns, &layers, 2),
+        );
+        let coarse = SurfaceHeights { coarse, fine };
         // For telling drops while bridging: a slab's underside seen through a blind spot
         // is no drop. (The full ceiling test runs on the merged regions.)
         let walkable: Vec<bool> = grown

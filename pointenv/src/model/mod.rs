@@ -5,6 +5,7 @@ mod builder;
 mod contacts;
 mod features;
 mod grow;
+mod lattice;
 mod layers;
 pub(crate) mod normals;
 mod obstacles;

@@ -25,11 +25,31 @@ pub(crate) struct VoxelGrid {
 }
 
 impl VoxelGrid {
-    /// A grid that covers `lo..=hi` with voxels of `size`, or an error when the extent needs
-    /// more than 2^21 voxels along an axis (shift the origin or use coarser voxels).
+    /// [`VoxelGrid::covering_aligned`] with no lattice.
+    #[cfg(test)]
     pub fn covering(lo: DVec3, hi: DVec3, size: f64) -> Result<Self> {
+        Self::covering_aligned(lo, hi, size, [None; 3])
+    }
+
+    /// A grid that covers `lo..=hi` with voxels of `size`, or an error when the extent needs
+    /// more than 2^21 voxels along an axis (shift the origin or use coarser voxels). Along
+    /// each axis with a lattice phase `φ` (in voxels, see [`super::lattice::phase`]) the
+    /// grid is shifted so that coordinates of that phase fall in the middle of a voxel.
+    pub fn covering_aligned(
+        lo: DVec3,
+        hi: DVec3,
+        size: f64,
+        phase: [Option<f64>; 3],
+    ) -> Result<Self> {
         // One voxel of margin so that neighbour offsets of boundary points stay in range.
-        let origin = lo - DVec3::splat(size);
+        let mut origin = lo - DVec3::splat(size);
+        for (axis, phi) in phase.into_iter().enumerate() {
+            if let Some(phi) = phi {
+                // Boundaries at (φ + ½ + k)·size; the last one at or below the margin.
+                let shift = (phi + 0.5) * size;
+                origin[axis] = ((origin[axis] - shift) / size).floor() * size + shift;
+            }
+        }
         let cells = ((hi - origin) / size).ceil() + 1.0;
         let widest = cells.max_element();
         if !(widest < AXIS_MAX as f64) {
@@ -322,6 +342,26 @@ mod tests {
         assert_eq!(cols.len(), 2);
         let [ix, iy, _] = grid.index(q[0]);
         assert_eq!(cols.run(ix, iy).len(), 2, "two voxels stacked in one column");
+    }
+
+    #[test]
+    fn a_lattice_of_voxel_centres_keeps_one_point_per_voxel() {
+        // Points on a 5 cm lattice anchored at the origin (voxel centres of another grid);
+        // the plain grid has its boundaries on them and rounding splits them unevenly.
+        let size = 0.05;
+        let pts: Vec<DVec3> = (0..400)
+            .map(|i| DVec3::new((i % 20) as f64 + 0.5, (i / 20) as f64 + 0.5, 0.5) * size)
+            .collect();
+        let (lo, hi) = (DVec3::splat(0.025), DVec3::new(0.975, 0.975, 0.025));
+        let phase = super::super::lattice::phase(&pts, size);
+        let grid = VoxelGrid::covering_aligned(lo, hi, size, phase).unwrap();
+        assert!(grid.origin.cmple(lo - size).all(), "margin kept: {:?}", grid.origin);
+        let (q, _) = downsample(&pts, &grid);
+        assert_eq!(q.len(), pts.len());
+        for p in &pts {
+            let r = (*p - grid.origin) / size;
+            assert!((r - r.floor() - DVec3::splat(0.5)).abs().max_element() < 1e-6);
+        }
     }
 
     #[test]

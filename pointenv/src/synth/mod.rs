@@ -157,6 +157,7 @@ mod stair;
 mod stair_plan;
 mod stair_spec;
 mod truth;
+mod voxel_centres;
 
 pub use geometry::{Hit, Plane, Ray, Solid, SolidKind};
 pub use office::{BUILDING_LENGTH_M, BUILDING_WIDTH_M};
@@ -169,6 +170,7 @@ pub use truth::{
     BuildingSpec, BuildingTruth, DoorTruth, FlightTruth, FloorTruth, FurnitureTruth, LandingTruth,
     RampRunTruth, RampTruth, RoomTruth, StairSideTruth, StairTruth, StationTruth, TreadTruth,
 };
+pub use voxel_centres::voxel_centres;
 
 use glam::DVec3;
 

@@ -230,6 +230,11 @@ struct SynthArgs {
     /// Output cloud (.ply, .pcd, .las, .laz, .e57, .xyz, .csv).
     #[arg(long)]
     out: PathBuf,
+    /// Write the centres of the occupied voxels of this side (m) instead of the scanned
+    /// points, on the grid anchored at the origin: the cloud as an OctoMap export or a
+    /// grid-subsampled cloud delivers it.
+    #[arg(long)]
+    voxel_centres: Option<f64>,
 }
 
 /// The stair case's shape and sizes (metres); see `pointenv::synth::StairSpec`.
@@ -385,7 +390,11 @@ fn synth_write(
 ) -> Result<()> {
     let out = scan.out.as_path();
     let spinner = stage_spinner(&format!("scanning {what}"));
-    let (cloud, truth) = make()?;
+    let (mut cloud, truth) = make()?;
+    if let Some(size) = scan.voxel_centres {
+        spinner.set_message("voxel centres");
+        cloud = synth::voxel_centres(&cloud, size)?;
+    }
     spinner.set_message("writing");
     ensure_parent(out)?;
     io::write_cloud(out, &cloud, &WriteOptions::default())?;
