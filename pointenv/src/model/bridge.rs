@@ -14,11 +14,9 @@
 //! height above z (no wall, no furniture) and when the first point below z is not another
 //! walk surface (no drop: a stairwell opening is never bridged).
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 use glam::DVec3;
 
+use super::buckets::Buckets;
 use super::grow::{column, column_has_points_in, GrowParams, Grown};
 use super::layers::Layers;
 use super::plane::HeightPlane;
@@ -134,7 +132,8 @@ impl Ctx<'_> {
         let mut own = vec![false; n];
         let mut dist = vec![u32::MAX; n];
         let mut free = vec![0u8; n];
-        let mut heap = BinaryHeap::new();
+        let limit = STRAIGHT * self.radius as u32;
+        let mut heap = Buckets::new(limit);
         for &l in &region.layers {
             let (x, y) = self.layers.column_xy(self.cols, l as usize);
             let i = raster.idx(x as i64, y as i64);
@@ -147,11 +146,10 @@ impl Ctx<'_> {
             let (x, y) = (x as i64, y as i64);
             let edge = NEIGHBOURS.iter().any(|&(dx, dy)| !own[raster.idx(x + dx, y + dy)]);
             if edge {
-                heap.push(Reverse((0u32, raster.idx(x, y) as u32)));
+                heap.push(0, raster.idx(x, y) as u32);
             }
         }
-        let limit = STRAIGHT * self.radius as u32;
-        while let Some(Reverse((d, i))) = heap.pop() {
+        while let Some((d, i)) = heap.pop() {
             let i = i as usize;
             if d > dist[i] {
                 continue;
@@ -178,7 +176,7 @@ impl Ctx<'_> {
                 }
                 if free[ni] == 1 {
                     dist[ni] = nd;
-                    heap.push(Reverse((nd, ni as u32)));
+                    heap.push(nd, ni as u32);
                 }
             }
         }
@@ -238,7 +236,8 @@ impl Ctx<'_> {
             free[i] == 1
         };
         let mut ext = vec![u32::MAX; n];
-        let mut heap = BinaryHeap::new();
+        let limit = STRAIGHT * self.radius as u32;
+        let mut heap = Buckets::new(limit);
         // Only the free columns just outside the dilation matter: any other outside column
         // is farther from every filled one.
         for i in 0..n {
@@ -256,11 +255,10 @@ impl Ctx<'_> {
             });
             if touches && is_free(i, &mut free) {
                 ext[i] = 0;
-                heap.push(Reverse((0u32, i as u32)));
+                heap.push(0, i as u32);
             }
         }
-        let limit = STRAIGHT * self.radius as u32;
-        while let Some(Reverse((e, i))) = heap.pop() {
+        while let Some((e, i)) = heap.pop() {
             let i = i as usize;
             if e > ext[i] {
                 continue;
@@ -275,7 +273,7 @@ impl Ctx<'_> {
                 let ni = r.idx(nx, ny);
                 if ne <= limit && ne < ext[ni] && (d.own[ni] || is_free(ni, &mut free)) {
                     ext[ni] = ne;
-                    heap.push(Reverse((ne, ni as u32)));
+                    heap.push(ne, ni as u32);
                 }
             }
         }

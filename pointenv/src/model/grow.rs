@@ -165,11 +165,12 @@ const RING1: [(i64, i64); 8] =
     [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)];
 
 /// The columns at Chebyshev distance exactly `r` from `(x, y)`.
+/// (No allocation: the sparse search runs at many points.)
 fn ring(x: i64, y: i64, r: i64) -> impl Iterator<Item = (i64, i64)> {
     (-r..=r).flat_map(move |dx| {
-        let edge = dx.abs() == r;
-        let dys: Vec<i64> = if edge { (-r..=r).collect() } else { vec![-r, r] };
-        dys.into_iter().map(move |dy| (x + dx, y + dy))
+        // An edge column takes every dy; the others only the two ends, -r and r.
+        let step = if dx.abs() == r { 1 } else { 2 * r as usize };
+        (-r..=r).step_by(step.max(1)).map(move |dy| (x + dx, y + dy))
     })
 }
 
@@ -557,4 +558,20 @@ pub(crate) fn settle_seams(
         }
     }
     rebuild(layers, regions, owner, q);
+}
+
+#[cfg(test)]
+mod ring_tests {
+    #[test]
+    fn ring_is_the_chebyshev_circle_in_order() {
+        for r in 1..5i64 {
+            let got: Vec<_> = super::ring(10, 20, r).collect();
+            let want: Vec<_> = (-r..=r)
+                .flat_map(|dx| (-r..=r).map(move |dy| (dx, dy)))
+                .filter(|&(dx, dy)| dx.abs().max(dy.abs()) == r)
+                .map(|(dx, dy)| (10 + dx, 20 + dy))
+                .collect();
+            assert_eq!(got, want);
+        }
+    }
 }

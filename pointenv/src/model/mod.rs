@@ -1,6 +1,7 @@
 //! The environment model (Q, W, obstacles) and its builder.
 
 mod bridge;
+mod buckets;
 mod builder;
 mod contacts;
 mod features;
