@@ -34,7 +34,9 @@ const MAX_INDEX: f64 = (1u64 << 52) as f64;
 ///     DVec3::new(0.01, 0.02, 0.0), DVec3::new(0.03, 0.04, 0.01), DVec3::new(0.07, 0.0, 0.0),
 /// ]);
 /// let grid = pointenv::synth::voxel_centres(&cloud, 0.05)?;
-/// assert_eq!(grid.positions, vec![DVec3::splat(0.025), DVec3::new(0.075, 0.025, 0.025)]);
+/// let want = [DVec3::splat(0.025), DVec3::new(0.075, 0.025, 0.025)];
+/// assert_eq!(grid.len(), want.len());
+/// assert!(grid.positions.iter().zip(want).all(|(p, w)| (*p - w).length() < 1e-12));
 /// # Ok::<(), pointenv::Error>(())
 /// ```
 pub fn voxel_centres(cloud: &PointCloud, size: f64) -> Result<PointCloud> {
