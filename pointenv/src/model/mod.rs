@@ -1,11 +1,13 @@
 //! The environment model (Q, W, obstacles) and its builder.
 
 mod bridge;
+mod buckets;
 mod builder;
 mod contacts;
 mod evidence;
 mod features;
 mod grow;
+mod lattice;
 mod layers;
 pub(crate) mod normals;
 mod obstacles;
