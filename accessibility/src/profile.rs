@@ -27,6 +27,12 @@ pub const ELDERLY_MAX_TURN_DEG: f64 = 30.0;
 /// the ISO 7193 manual wheelchair envelope (max. 700 × 1200 mm) with room for the hands;
 /// the route graph's `Profile::wheelchair()` uses the same 0.4 m half-width.
 pub const WHEELCHAIR_FOOTPRINT_M: [f64; 2] = [0.8, 1.3];
+/// Extra cost per metre of a walking profile's route at zero room beyond its half-width,
+/// falling linearly to none at the half-width plus the trajectory's margin. Chosen: at most
+/// a fifth extra on the way round an inside corner, enough to leave the corner's nodes
+/// for ones a margin from the wall, too little to choose a longer way through the
+/// building.
+pub const WALKER_NARROW_PENALTY: f64 = 1.0;
 /// Half-width of the child profile for routing (m): shoulder breadth of a 7-year-old is
 /// about 0.27 m (CDC/NHANES anthropometry, rounded), plus arm swing: 0.2 m.
 pub const CHILD_HALF_WIDTH_M: f64 = 0.2;
@@ -235,6 +241,13 @@ impl Profile {
     /// field shows the figure the route uses.
     fn with_body_step(mut self) -> Profile {
         self.route.max_step_m = self.max_step_m();
+        if self.walks {
+            // People keep off walls where they can (the margin S^0 keeps, see
+            // routegraph::DEFAULT_MARGIN_M): the route prefers nodes with that room, so
+            // that it does not hug an inside corner S^0 then cannot leave.
+            let comfort = self.route.half_width_m + routegraph::DEFAULT_MARGIN_M;
+            self.route = self.route.with_narrow_penalty(comfort, WALKER_NARROW_PENALTY);
+        }
         self
     }
 
