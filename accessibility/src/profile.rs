@@ -28,10 +28,10 @@ pub const ELDERLY_MAX_TURN_DEG: f64 = 30.0;
 /// the route graph's `Profile::wheelchair()` uses the same 0.4 m half-width.
 pub const WHEELCHAIR_FOOTPRINT_M: [f64; 2] = [0.8, 1.3];
 /// Extra cost per metre of a walking profile's route at zero room beyond its half-width,
-/// falling linearly to none at the half-width plus the trajectory's margin. Chosen: at most
-/// a fifth extra on the way round an inside corner, enough to leave the corner's nodes
-/// for ones a margin from the wall, too little to choose a longer way through the
-/// building.
+/// falling linearly to none at the half-width plus the trajectory's margin. Chosen: an edge
+/// at the adult's bare half-width costs about a third more (0.15 / 0.425), enough to leave
+/// an inside corner's nodes for ones a margin from the wall, too little to choose another
+/// way through the building (the README main job's ways changed by at most 2 %).
 pub const WALKER_NARROW_PENALTY: f64 = 1.0;
 /// Half-width of the child profile for routing (m): shoulder breadth of a 7-year-old is
 /// about 0.27 m (CDC/NHANES anthropometry, rounded), plus arm swing: 0.2 m.

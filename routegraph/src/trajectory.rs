@@ -8,7 +8,8 @@
 //!    step it does not walk, or off a platform).
 //! 2. The string is pulled taut through the chain of discs (a funnel algorithm): corners
 //!    are cut where the clearance allows. Up or down a stair the graph knows, the portal
-//!    of an edge across a riser is that riser's nosing (less the half-width at each end),
+//!    of an edge across a riser is that riser's nosing (less the half-width and margin at
+//!    each end),
 //!    and a tread node's region is the strip across the flight, so that the line runs
 //!    straight up the flight wherever the lattice put the treads' nodes.
 //! 3. The taut line is resampled, smoothed by a Catmull-Rom spline through the samples,
