@@ -9,9 +9,8 @@
 //! 2. The string is pulled taut through the chain of discs (a funnel algorithm): corners
 //!    are cut where the clearance allows. Up or down a stair the graph knows, the portal
 //!    of an edge across a riser is that riser's nosing (less the half-width and margin at
-//!    each end),
-//!    and a tread node's region is the strip across the flight, so that the line runs
-//!    straight up the flight wherever the lattice put the treads' nodes.
+//!    each end), and a tread node's region is the strip across the flight, so that the
+//!    line runs straight up the flight wherever the lattice put the treads' nodes.
 //! 3. The taut line is resampled, smoothed by a Catmull-Rom spline through the samples,
 //!    and resampled again at a regular spacing.
 //! 4. Each point is kept inside the disc of the route node it belongs to, and put on the
