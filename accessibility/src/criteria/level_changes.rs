@@ -404,6 +404,8 @@ impl Criterion for LevelChanges {
         let l = &ctx.limits().level_change;
         if let Some((r, at)) = found.worst_resolution {
             let f = if r >= l.value {
+                // the uncertainty whose k·u is half the limit
+                let need = l.value / COVERAGE_K / 2.0;
                 let mut f = Finding::against(
                     l,
                     Severity::CannotTell,
@@ -417,10 +419,10 @@ impl Criterion for LevelChanges {
                          uncertainty of {:.1} mm or less",
                         r * 1000.0,
                         l.value * 1000.0,
-                        l.value / COVERAGE_K * 1000.0 / 2.0
+                        need * 1000.0
                     ),
                 );
-                f.needed_uncertainty = Some(l.value / COVERAGE_K / 2.0);
+                f.needed_uncertainty = Some(need);
                 f
             } else {
                 Finding::info(
