@@ -280,6 +280,10 @@ pub struct WalkState {
     /// Pitch of the ground under the stance foot along the heading, radians (uphill
     /// positive; 0 on the level and on grades under [`LEVEL_GRADE`]).
     pub stance_slope: f64,
+    /// Pitch of the ground under the swing foot where it stands (the last step's stance
+    /// foot), radians, as `stance_slope`.
+    #[serde(default)]
+    pub swing_slope: f64,
     /// Height the last step put the stance heel above the one before, m (a riser climbed,
     /// negative descended; 0 on the level and at the start).
     #[serde(default)]
@@ -681,6 +685,7 @@ impl Walker {
             stance_heel,
             steps: 0,
             stance_slope,
+            swing_slope: stance_slope,
             last_rise: 0.0,
         })
     }
@@ -774,12 +779,13 @@ impl Walker {
             landing_grade: 0.0,
         };
         // Step-to: a swing foot still on the tread below (or above) joins the stance foot.
-        let swing_z = leg_points_of(sk, &state.pose, state.swing).toe_tip.z;
-        let dz = stance_z - swing_z;
+        let swing_toe = leg_points_of(sk, &state.pose, state.swing).toe_tip;
+        let dz = stance_z - swing_toe.z;
+        let riser = riser_between_feet(state, swing_toe);
         let step_to = join
             || options.stair_pattern == StairPattern::StepTo
-            || dz.abs() > options.comfortable_riser_m;
-        if dz.abs() > STAIR_RISE && step_to {
+            || riser > options.comfortable_riser_m;
+        if riser > STAIR_RISE && step_to {
             // Beside the stance heel, moved back if the next riser up is nearer on this
             // foot's line (a scanned tread's edge is ragged across the stair). Only the
             // forefoot's half is searched: behind it, going down, lies the nosing above.
@@ -873,9 +879,10 @@ impl Walker {
             // (or above) it: onto a landing the stance foot reached first, it still crosses
             // that riser, and its swing must clear the nosing. (On a ramp the slope explains
             // the height between the feet.)
-            let rise = h.target.z - swing_z;
+            let rise = h.target.z - swing_toe.z;
             let level = search.landing_grade.abs() <= LEVEL_GRADE
-                && state.stance_slope.tan().abs() <= LEVEL_GRADE;
+                && state.stance_slope.tan().abs() <= LEVEL_GRADE
+                && state.swing_slope.tan().abs() <= LEVEL_GRADE;
             if level && rise.abs() > STAIR_RISE && (h.target.z - stance_z).abs() < STAIR_RISE {
                 search.stair = Some(StairStep { rise, tread_depth: None, join: false });
             }
@@ -1128,8 +1135,8 @@ impl Walker {
         };
         // A swing foot a tread below (or above) the stance foot: where no stride fits (a
         // landing too small to step across while it turns), it joins the stance foot.
-        let swing_z = leg_points_of(sk, &state.pose, state.swing).toe_tip.z;
-        let apart = (state.stance_heel.z - swing_z).abs() > STAIR_RISE;
+        let swing_toe = leg_points_of(sk, &state.pose, state.swing).toe_tip;
+        let apart = riser_between_feet(state, swing_toe) > STAIR_RISE;
         // each turn at each step length; then, feet on two treads, each turn as a join; last,
         // in a sharp corner, each turn as a pivot (the feet side by side)
         let tries: Vec<(f64, Try)> = turns
@@ -1421,6 +1428,7 @@ impl Walker {
             stance_heel: step.heel_strike,
             steps: state.steps + 1,
             stance_slope: step.landing_slope,
+            swing_slope: state.stance_slope,
             last_rise: step.heel_strike.z - state.stance_heel.z,
         }
     }
@@ -1573,6 +1581,16 @@ const STAIR_CLEARANCE_FRAMES: (usize, usize) = (25, 99);
 /// heel strike (it is kept on, not through, the floor there), which is contact, not
 /// clearance.
 const LEVEL_CLEARANCE_FRAMES: (usize, usize) = (50, 74);
+
+/// How far the stance heel stands above or below the swing foot's toe tip (m, unsigned)
+/// more than the slope under either foot explains: a riser between the feet (one foot a
+/// tread below the other), not a ramp's rise over a stride.
+fn riser_between_feet(state: &WalkState, swing_toe: DVec3) -> f64 {
+    let run = (state.stance_heel - swing_toe).truncate().length();
+    let dz = (state.stance_heel.z - swing_toe.z).abs();
+    let grade = state.stance_slope.tan().abs().max(state.swing_slope.tan().abs());
+    (dz - grade * run).max(0.0)
+}
 
 /// `grade`, or 0 if it is below [`LEVEL_GRADE`] (scan noise on a level floor).
 fn level_or(grade: f64) -> f64 {

@@ -4,7 +4,7 @@
 
 use dhm::{Body, Sex};
 use gait::testing::ProfileSurface;
-use gait::{Speed, WalkOptions, Walker};
+use gait::{Speed, StairPattern, WalkOptions, Walker};
 use glam::DVec3;
 
 fn walker() -> Walker {
@@ -46,4 +46,45 @@ fn steps_shorten_on_a_steep_ramp() {
         .collect();
     let level = walk.steps[1].stride;
     assert!(!on_ramp.is_empty() && on_ramp.iter().all(|w| *w < level), "{on_ramp:?} vs {level}");
+}
+
+#[test]
+fn a_step_to_walker_strides_up_and_down_ramps_without_joining_its_feet() {
+    // Step-to (many older people's stair pattern) joins the feet on each tread; on a ramp
+    // the feet stand at different heights only by the slope, which is no tread: the walk is
+    // ordinary steps, each on the ramp's surface.
+    let cases = [
+        (12.0, 1.55, Speed::Slow),
+        (10.0, 1.75, Speed::Slow),
+        (10.0, 1.3, Speed::Slow),
+        (8.0, 1.65, Speed::Free),
+        (8.0, 1.85, Speed::Free),
+    ];
+    for (run, stature, speed) in cases {
+        let ramp = ProfileSurface::ramp(1.0 / run, 0.4);
+        let (x, z) = ramp.top();
+        let (bottom, top) = (DVec3::new(-1.5, 0.0, 0.0), DVec3::new(x + 1.5, 0.0, z));
+        let body = Body::new(stature, Sex::Female, None).unwrap();
+        let walker = Walker::with_bundled(body, speed).unwrap();
+        let options = WalkOptions { stair_pattern: StairPattern::StepTo, ..WalkOptions::default() };
+        for path in [[bottom, top], [top, bottom]] {
+            let walk = walker.walk(&ramp, &path, &options).unwrap();
+            assert!(walk.reached, "1:{run} {stature}: {:?}", walk.stop);
+            for (k, s) in walk.steps.iter().enumerate() {
+                assert!(s.stair.is_none(), "1:{run} {stature}: step {k} is a stair step");
+                let g = ramp.height(s.heel_strike.x).unwrap();
+                let h = s.heel_strike.z;
+                assert!((h - g).abs() < 0.005, "1:{run} {stature}: step {k}: {h:.4} vs {g:.4}");
+            }
+            // strides, not feet joined: on average more than half the level stride
+            let on_ramp: Vec<f64> = walk
+                .steps
+                .iter()
+                .filter(|s| s.heel_strike.x > 0.3 && s.heel_strike.x < x - 0.3)
+                .map(|s| s.stride)
+                .collect();
+            let mean = on_ramp.iter().sum::<f64>() / on_ramp.len().max(1) as f64;
+            assert!(mean > 0.5 * walk.steps[1].stride, "1:{run} {stature}: {on_ramp:?}");
+        }
+    }
 }

@@ -40,6 +40,7 @@ use pointenv::{EnvironmentBuilder, ObstacleQuery, RegionId, Stair, SurfaceSample
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::crossing::{crossing, least_drop};
 use crate::error::{Error, Result};
 use crate::graph::{Edge, EdgeKind, GraphStats, Node, NodeId, RouteGraph, StairInfo};
 use crate::grid::NodeGrid;
@@ -620,6 +621,75 @@ fn one_riser<W: WalkSurface + ?Sized>(env: &W, a: DVec3, b: DVec3, step_min_m: f
     })
 }
 
+/// Surfaces steeper than this are ramps (rise over run: 1:20, ADA 2010 §402.2 and
+/// ISO 21542 call steeper walking surfaces ramps).
+const RAMP_GRADE: f64 = 1.0 / 20.0;
+
+/// How far up and down the fall line [`off_side`] finds the edge a way crosses again
+/// (m): beyond the few centimetres a scanned surface's modelled edge strays from the true
+/// one; and how far either side of those points it looks for it, along the way.
+const SIDE_PROBE_M: f64 = 0.1;
+const SIDE_SEARCH_M: f64 = 0.2;
+
+/// How far up or down its fall line [`on_ramp`] follows a sloped surface (m).
+const RAMP_PROBE_M: f64 = 0.5;
+
+/// True when `node` stands on a ramp: its gradient is steeper than [`RAMP_GRADE`] and its
+/// surface continues on that plane for [`RAMP_PROBE_M`] up or down the fall line, within
+/// half the rise over that distance. (A stair tread's nodes can be fitted a slope from a
+/// centimetre of scan noise between two rows; the next tread up or down is not on it.)
+fn on_ramp<W: WalkSurface + ?Sized>(env: &W, node: &Node) -> bool {
+    let g = node.gradient;
+    if g.length() <= RAMP_GRADE {
+        return false;
+    }
+    let p = node.position;
+    let tolerance = 0.5 * g.length() * RAMP_PROBE_M;
+    [1.0, -1.0].iter().any(|&k| {
+        let d = k * RAMP_PROBE_M * g.normalize();
+        env.support(p.truncate() + d, p.z + g.dot(d), tolerance).is_some()
+    })
+}
+
+/// True when the way from `node` (on a ramp) to `other`, which changes level from `on`
+/// (the ramp's side of the change) to `off`, leaves the ramp by its side: found again on
+/// ways parallel to it through points a little up and down the ramp's fall line, the
+/// surface's edge runs within 45° of that fall line. Nobody's stair pattern steps sideways
+/// off a slope; the drop there is not a riser but an open edge that grows along the side,
+/// so no walk could be held to the height the graph measured: such steps are no edges. (A
+/// step at a ramp's head or foot, across its fall line, is a lip, and stays.)
+fn off_side<W: WalkSurface + ?Sized>(
+    env: &W,
+    node: &Node,
+    other: &Node,
+    [on, off]: [DVec3; 2],
+    p: &GraphParams,
+) -> bool {
+    let g = node.gradient;
+    if !on_ramp(env, node) {
+        return false;
+    }
+    let fall = g.normalize();
+    let way = (other.position - node.position).truncate().normalize();
+    let grade = g.length().max(other.grade());
+    let at = 0.5 * (on + off).truncate();
+    let again = |k: f64| {
+        let c = at + k * SIDE_PROBE_M * fall;
+        let (from, to) = (c - SIDE_SEARCH_M * way, c + SIDE_SEARCH_M * way);
+        let from = from.extend(on.z + g.dot(from - on.truncate()));
+        let to = to.extend(off.z + other.gradient.dot(to - off.truncate()));
+        let x = crossing(env, from, to, grade);
+        (x.step >= least_drop(p)).then(|| 0.5 * (x.sides[0] + x.sides[1]).truncate())
+    };
+    match (again(1.0), again(-1.0)) {
+        (Some(c1), Some(c2)) if c1.distance(c2) > 1e-6 => {
+            (c1 - c2).normalize().dot(fall).abs() > std::f64::consts::FRAC_1_SQRT_2
+        }
+        // a corner, or an edge too ragged to follow: by the way's own bearing
+        _ => way.dot(fall).abs() < 15f64.to_radians().cos(),
+    }
+}
+
 /// The edges from node `i` to its neighbours with higher ids.
 fn edges_of<W>(
     env: &W,
@@ -664,6 +734,18 @@ where
         // The level change their surfaces' slopes do not explain.
         let explained = me.gradient.dot(dxy).abs().max(o.gradient.dot(dxy).abs());
         let step = (d.z.abs() - explained).max(0.0);
+        let grade = me.grade().max(o.grade());
+        // Off a ramp's side, most of the level change between a ramp node and one beside
+        // it can look like the slope: where the way leaves it, it meets a drop.
+        if grade > RAMP_GRADE && step <= max_step {
+            let c = crossing(env, a, b, grade);
+            let [sa, sb] = c.sides;
+            if step.max(c.step) >= least_drop(p)
+                && (off_side(env, me, o, [sa, sb], p) || off_side(env, o, me, [sb, sa], p))
+            {
+                continue;
+            }
+        }
         if step > max_step {
             continue;
         }
@@ -694,7 +776,6 @@ where
         if clearance < p.min_passage_m || !segment_free(env, a, ca, b, cb, cm, p) {
             continue;
         }
-        let grade = me.grade().max(o.grade());
         let kind = if step >= p.step_min_m {
             EdgeKind::Step
         } else if grade > p.flat_grade {

@@ -48,6 +48,7 @@
 
 pub mod build;
 pub mod cost;
+mod crossing;
 pub mod error;
 mod funnel;
 pub mod graph;

@@ -16,12 +16,16 @@
 //! 4. Each point is kept inside the disc of the route node it belongs to, and put on the
 //!    walk surface there (z = the support height). Where no surface is found, the point
 //!    falls back to that node's position.
+//! 5. Where two consecutive points lie across a level change that the route's edges there
+//!    do not cross (the corner of a ramp's open side, cut by the taut string), the discs of
+//!    their nodes shrink and the line is drawn again.
 
 use glam::{DVec2, DVec3};
 use pointenv::{ObstacleQuery, WalkSurface};
 use serde::{Deserialize, Serialize};
 use splines::{Interpolation, Key, Spline};
 
+use crate::crossing::{crossing, least_drop};
 use crate::error::{Error, Result};
 use crate::funnel;
 use crate::graph::{EdgeKind, NodeId, RouteGraph};
@@ -183,49 +187,32 @@ impl Trajectory {
                 reason: "names a node that is not in the graph",
             });
         }
-        let ctx = Ctx::new(env, graph, route, half_width_m, params.margin_m);
+        let mut ctx = Ctx::new(env, graph, route, half_width_m, params.margin_m);
         let mut traj = Trajectory { spacing_m: spacing, ..Self::default() };
         if ctx.centres.is_empty() {
             return Ok(traj);
         }
         let start = ctx.end_point(route.start, 0);
         let goal = ctx.end_point(route.goal, ctx.centres.len() - 1);
-
-        // 2. The taut string.
-        let mut portals = Vec::with_capacity(ctx.centres.len() + 1);
-        portals.push((start, start));
-        for k in 0..ctx.centres.len() - 1 {
-            portals.push(ctx.risers[k].unwrap_or_else(|| {
-                funnel::portal(ctx.centres[k], ctx.rho[k], ctx.centres[k + 1], ctx.rho[k + 1])
-            }));
-        }
-        portals.push((goal, goal));
-        let taut = funnel::pull(&portals);
-
-        // 3. Smooth and resample.
-        let line = if params.smooth && taut.len() > 2 {
-            let keys = resample(&taut, spacing);
-            let dense = catmull_rom(&keys, params.spline_samples.clamp(1, 64));
-            resample(&dense, spacing)
-        } else {
-            resample(&taut, spacing)
-        };
-
-        // 4. Into the discs, onto the surfaces.
-        let mut k = 0usize;
-        let last = line.len().saturating_sub(1);
-        for (i, q) in line.into_iter().enumerate() {
-            let (node_k, p) = if i == 0 {
-                (0, ctx.place(start, 0))
-            } else if i == last {
-                (ctx.centres.len() - 1, ctx.place(goal, ctx.centres.len() - 1))
-            } else {
-                k = ctx.owner(q, k);
-                (k, ctx.place(q, k))
-            };
-            if traj.points.last().is_some_and(|l: &DVec3| l.distance(p) < 1e-9) {
-                continue;
+        // 5. Where the line crosses a level change the route does not (a corner cut across
+        //    a ramp's side), the discs of the nodes there shrink and the line is drawn
+        //    again; where it still does, it follows the route's nodes there.
+        let mut line = ctx.line(start, goal, params);
+        for _ in 0..SHRINK_ROUNDS {
+            let cut = ctx.cut_corners(route, &line);
+            if cut.is_empty() {
+                break;
             }
+            for k in cut {
+                ctx.rho[k] *= 0.5;
+            }
+            line = ctx.line(start, goal, params);
+        }
+        let cut = ctx.cut_corners(route, &line);
+        if !cut.is_empty() {
+            line = ctx.through_nodes(line, &cut);
+        }
+        for (node_k, p) in line {
             let v = route.nodes[node_k];
             let gp = graph.params();
             let c = env.clearance(p, gp.foot_height_m, gp.body_height_m, gp.max_radius_m);
@@ -236,6 +223,10 @@ impl Trajectory {
         Ok(traj)
     }
 }
+
+/// Times the discs halve where the line cuts a corner the route does not, before the line
+/// runs through the route's nodes there.
+const SHRINK_ROUNDS: usize = 4;
 
 /// What the trajectory needs of the route.
 struct Ctx<'a, W: ?Sized> {
@@ -297,6 +288,100 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
             })
             .collect();
         Self { env, graph, pos, centres, rho, reach, risers, across }
+    }
+
+    /// Steps 2–4: the taut line through the discs, smoothed, resampled, each point with
+    /// the route node it belongs to, on the surface.
+    fn line(&self, start: DVec2, goal: DVec2, params: &TrajectoryParams) -> Vec<(usize, DVec3)> {
+        let mut portals = Vec::with_capacity(self.centres.len() + 1);
+        portals.push((start, start));
+        for k in 0..self.centres.len() - 1 {
+            portals.push(self.risers[k].unwrap_or_else(|| {
+                funnel::portal(self.centres[k], self.rho[k], self.centres[k + 1], self.rho[k + 1])
+            }));
+        }
+        portals.push((goal, goal));
+        let taut = funnel::pull(&portals);
+        let spacing = params.spacing_m;
+        let line = if params.smooth && taut.len() > 2 {
+            let keys = resample(&taut, spacing);
+            let dense = catmull_rom(&keys, params.spline_samples.clamp(1, 64));
+            resample(&dense, spacing)
+        } else {
+            resample(&taut, spacing)
+        };
+        let mut out: Vec<(usize, DVec3)> = Vec::with_capacity(line.len());
+        let mut k = 0usize;
+        let (last, end) = (line.len().saturating_sub(1), self.centres.len() - 1);
+        for (i, q) in line.into_iter().enumerate() {
+            let (node_k, p) = if i == 0 {
+                (0, self.place(start, 0))
+            } else if i == last {
+                (end, self.place(goal, end))
+            } else {
+                k = self.owner(q, k);
+                (k, self.place(q, k))
+            };
+            if out.last().is_some_and(|l| l.1.distance(p) < 1e-9) {
+                continue;
+            }
+            out.push((node_k, p));
+        }
+        out
+    }
+
+    /// `line` with its points owned by the nodes in `cut` (sorted) replaced by those
+    /// nodes' positions: along the route itself there. Its ends stay.
+    fn through_nodes(&self, line: Vec<(usize, DVec3)>, cut: &[usize]) -> Vec<(usize, DVec3)> {
+        let mut out: Vec<(usize, DVec3)> = Vec::with_capacity(line.len() + cut.len());
+        let last = line.len().saturating_sub(1);
+        for (i, (k, p)) in line.into_iter().enumerate() {
+            // the ends stay where the route was asked to start and end
+            if i == 0 || i == last || cut.binary_search(&k).is_err() {
+                out.push((k, p));
+                continue;
+            }
+            // the nodes from the last one placed up to this one, each once
+            let from = out.last().map_or(0, |&(j, _)| j + 1).min(k);
+            for j in from..=k {
+                if cut.binary_search(&j).is_ok() && out.last().is_none_or(|&(i, _)| i != j) {
+                    out.push((j, self.pos[j]));
+                }
+            }
+        }
+        out
+    }
+
+    /// The route nodes whose points the line joins across a level change that the route's
+    /// own edges there do not cross (by more than [`least_drop`]): a corner cut across a
+    /// ramp's side, or off a platform between two nodes that keep to it.
+    fn cut_corners(&self, route: &Route, line: &[(usize, DVec3)]) -> Vec<usize> {
+        let gp = self.graph.params();
+        let least = least_drop(gp);
+        let grade = |k: usize| self.graph.node(route.nodes[k]).map_or(0.0, |n| n.grade());
+        let mut cut = Vec::new();
+        for w in line.windows(2) {
+            let ((ka, a), (kb, b)) = (w[0], w[1]);
+            let (lo, hi) = (ka.min(kb), ka.max(kb));
+            let g = grade(ka).max(grade(kb));
+            if (b.z - a.z).abs() < least && g <= gp.flat_grade {
+                continue;
+            }
+            // the largest level change the route's own edges at these nodes cross
+            let walked = (lo.saturating_sub(1)..=hi)
+                .filter(|&e| e + 1 < self.pos.len())
+                .map(|e| {
+                    let g = grade(e).max(grade(e + 1));
+                    crossing(self.env, self.pos[e], self.pos[e + 1], g).step
+                })
+                .fold(0.0, f64::max);
+            if crossing(self.env, a, b, g).step > walked + least {
+                cut.extend(lo..=hi);
+            }
+        }
+        cut.sort_unstable();
+        cut.dedup();
+        cut
     }
 
     /// `q` within node k's region: its disc, or on a tread the strip across the flight.

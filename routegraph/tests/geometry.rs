@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{corridor, l_corridor, stair_hall, stair_top_x, two_rooms, BoxWorld};
+use common::{corridor, l_corridor, stair_hall, stair_top_x, two_rooms, BoxWorld, Floor};
 use glam::{DVec2, DVec3};
 use pointenv::WalkSurface;
 use routegraph::{
@@ -263,4 +263,90 @@ fn a_narrowness_penalty_prefers_the_wide_way() {
         plan(&w, &g, a, b, &Profile::adult().with_narrow_penalty(0.45, 20.0)).expect("careful");
     assert!(plain.route.min_clearance_m < careful.route.min_clearance_m);
     assert!(careful.route.length_m > plain.route.length_m);
+}
+
+/// A hall whose east part is a platform `rise` high, reached by a 1:8 ramp 1.2 m wide
+/// with open sides (no wall, no kerb): the floor beside the ramp lies its full height below
+/// its side.
+fn open_ramp_hall(rise: f64) -> BoxWorld {
+    let (x_ramp, x_top) = (10.0 - rise * 8.0, 10.0);
+    let mut w = BoxWorld::default();
+    w.floors.push(Floor::flat((0.0, 0.0), (x_ramp, 6.0), 0.0));
+    w.floors.push(Floor::flat((x_ramp, 0.0), (x_top, 2.0), 0.0));
+    w.floors.push(Floor::flat((x_ramp, 3.2), (x_top, 6.0), 0.0));
+    w.floors.push(Floor::sloped((x_ramp, 2.0), (x_top, 3.2), 0.0, (1.0 / 8.0, 0.0)));
+    w.floors.push(Floor::flat((x_top, 0.0), (14.0, 6.0), rise));
+    w.walls_around((0.0, 0.0), (14.0, 6.0), 0.0, 0.2, rise + 2.5);
+    w
+}
+
+#[test]
+fn no_route_steps_off_a_ramps_open_side() {
+    // Off a ramp's side the drop is no riser: it grows along the side, so no walk could be
+    // held to one height. Whatever the profile steps, the way from the platform to the
+    // floor beside the ramp goes down the ramp to its foot.
+    for rise in [0.2, 0.3, 0.4] {
+        let w = open_ramp_hall(rise);
+        let g = graph(&w);
+        let x_foot = 10.0 - rise * 8.0;
+        let on_ramp = |p: DVec3| (2.0..=3.2).contains(&p.y) && p.x > x_foot && p.x < 10.0;
+        let beside = |p: DVec3| p.x > x_foot && p.x < 10.0 && !(2.0..=3.2).contains(&p.y);
+        for e in g.edges() {
+            let (pa, pb) = (g.node(e.a).unwrap().position, g.node(e.b).unwrap().position);
+            let across = (on_ramp(pa) && beside(pb)) || (on_ramp(pb) && beside(pa));
+            assert!(
+                !(across && e.is_step()),
+                "{rise}: a step off the side: {e:?} {:?} {:?}",
+                g.node(e.a),
+                g.node(e.b)
+            );
+        }
+        for max_step in [0.1, 0.21, 0.27] {
+            let (a, b) = (DVec3::new(12.0, 4.5, rise), DVec3::new(9.5, 4.5, 0.0));
+            let p = Profile { max_step_m: max_step, ..Profile::adult() };
+            let plan = plan(&w, &g, a, b, &p).expect("route");
+            if rise <= max_step {
+                // straight down the platform's edge: a step, the way people take it
+                assert_eq!(plan.route.steps_down, 1, "{rise} {max_step}");
+                continue;
+            }
+            assert_eq!((plan.route.steps_up, plan.route.steps_down), (0, 0), "{rise} {max_step}");
+            let lowest = plan.route.nodes.iter().map(|&n| g.node(n).unwrap().position.x);
+            let lowest = lowest.fold(f64::INFINITY, f64::min);
+            assert!(lowest < x_foot + 0.3, "{rise} {max_step}: left the ramp at x {lowest:.2}");
+        }
+    }
+}
+
+#[test]
+fn the_trajectory_keeps_off_a_ramps_open_side_where_the_route_does() {
+    // From the floor beside a ramp up to the platform it leads to: the route turns onto the
+    // ramp at its foot; the taut line through the discs would cut that corner across the
+    // ramp's side, where it stands a few centimetres above the floor.
+    for (rise, y_from) in [(0.3, 4.5), (0.4, 4.0), (0.3, 0.8), (0.25, 1.2)] {
+        let w = open_ramp_hall(rise);
+        let g = graph(&w);
+        let x_foot = 10.0 - rise * 8.0;
+        let (a, b) = (DVec3::new(x_foot + 1.2, y_from, 0.0), DVec3::new(12.0, 2.6, rise));
+        let p = Profile { max_step_m: 0.0, ..Profile::adult() };
+        let plan = plan(&w, &g, a, b, &p).expect("route");
+        let s0 = &plan.trajectory.points;
+        for pair in s0.windows(2) {
+            // the level change under the straight way between two points of S^0
+            let heights: Vec<f64> = (0..=40)
+                .filter_map(|i| {
+                    let q = pair[0].lerp(pair[1], i as f64 / 40.0);
+                    w.support(q.truncate(), q.z, 0.5).map(|s| s.z)
+                })
+                .collect();
+            let jump = heights.windows(2).map(|h| (h[1] - h[0]).abs()).fold(0.0, f64::max);
+            assert!(
+                jump < 0.02,
+                "{rise} {y_from}: {:.3} → {:.3} crosses {jump:.3}; route {:.3?}",
+                pair[0],
+                pair[1],
+                plan.route.nodes.iter().map(|&n| g.node(n).unwrap().position).collect::<Vec<_>>()
+            );
+        }
+    }
 }
