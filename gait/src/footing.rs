@@ -13,6 +13,10 @@
 //!   largest step, it is a foot beside an edge and refused;
 //! - **unknown**: no surface at all under it (a scan's hole; an open side in a scan has
 //!   the floor below it, a drop): two such samples are tolerated.
+//!
+//! Off stairs, a sample in a hole of the target surface narrower than a foot's breadth
+//! (the surface is there on both sides of it) counts as on it: scans leave such holes in
+//! sparsely covered floors, and a foot bridges them.
 
 use glam::{DVec2, DVec3};
 use pointenv::WalkSurface;
@@ -102,7 +106,10 @@ pub fn sole_count(
                 continue;
             }
             let xy = heel + along * sole.length * dir + across * sole.half_width * dir.perp();
-            if surface.support(xy, z, ON_SURFACE_M).is_some() {
+            // (a tread's scanned nosing is ragged: its notches are the edge, not holes)
+            let on = surface.support(xy, z, ON_SURFACE_M).is_some()
+                || (footing.rise == 0.0 && in_small_hole(surface, xy, z));
+            if on {
                 count.on += 1;
                 continue;
             }
@@ -128,6 +135,26 @@ pub fn sole_count(
         }
     }
     count
+}
+
+/// Half the widest gap in a scanned surface that a sole bridges (m): holes a scan leaves
+/// in a sparsely covered floor (far from the scanners, or behind furniture) are a few
+/// centimetres across; a foot is 9–10 cm wide and 25 cm long, and nothing a foot could
+/// fall into or catch in is narrower than this.
+const HOLE_HALF_M: f64 = 0.06;
+
+/// True when `xy` lies in a hole of the surface at height `z` narrower than
+/// 2 × [`HOLE_HALF_M`]: the surface is there on both sides of it, along x, along y or along
+/// a diagonal. Beside an edge the surface lies on one side only.
+fn in_small_hole(surface: &dyn WalkSurface, xy: DVec2, z: f64) -> bool {
+    const AXES: [DVec2; 4] = [
+        DVec2::X,
+        DVec2::Y,
+        DVec2::new(std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::FRAC_1_SQRT_2),
+        DVec2::new(std::f64::consts::FRAC_1_SQRT_2, -std::f64::consts::FRAC_1_SQRT_2),
+    ];
+    let on = |q: DVec2| surface.support(q, z, ON_SURFACE_M).is_some();
+    AXES.iter().any(|&d| on(xy + HOLE_HALF_M * d) && on(xy - HOLE_HALF_M * d))
 }
 
 /// Offsets tried, in order, when a sole does not fit where B2 put it: (along, across) the
@@ -221,6 +248,68 @@ mod tests {
         let along = Footing { grade: 1.0 / 8.0, ..flat };
         assert!(!sole_count(&ramp, DVec2::new(1.0, 0.0), DVec2::X, SOLE, &flat).fits());
         assert!(sole_count(&ramp, DVec2::new(1.0, 0.0), DVec2::X, SOLE, &along).fits());
+    }
+
+    /// A floor at z = 0 with square holes of side `hole` centred on the x axis every 0.2 m
+    /// from x = 0, the floor of the storey below 3 m under them (as an upper floor's
+    /// sparse scan shows), and nothing beyond x = `end`.
+    struct HoledFloor {
+        hole: f64,
+        end: f64,
+    }
+
+    impl HoledFloor {
+        fn solid(&self, xy: DVec2) -> bool {
+            let k = (xy.x / 0.2).round() * 0.2;
+            let in_hole = (xy.x - k).abs() < 0.5 * self.hole && xy.y.abs() < 0.5 * self.hole;
+            xy.x <= self.end && !in_hole
+        }
+    }
+
+    impl WalkSurface for HoledFloor {
+        fn regions_in_cylinder(&self, _: &pointenv::Cylinder) -> Vec<pointenv::RegionHit> {
+            vec![]
+        }
+        fn support(&self, xy: DVec2, near_z: f64, max_dz: f64) -> Option<pointenv::Support> {
+            let z = if self.solid(xy) { 0.0 } else { -3.0 };
+            ((z - near_z).abs() <= max_dz).then_some(pointenv::Support {
+                z,
+                region: 0,
+                bridged: false,
+            })
+        }
+        fn support_below(&self, p: DVec3, tolerance: f64) -> Option<pointenv::Support> {
+            let z = if self.solid(p.truncate()) && p.z + tolerance >= 0.0 { 0.0 } else { -3.0 };
+            Some(pointenv::Support { z, region: 0, bridged: false })
+        }
+        fn region_count(&self) -> usize {
+            1
+        }
+        fn surface_samples(&self, _: f64) -> Vec<pointenv::SurfaceSample> {
+            vec![]
+        }
+    }
+
+    #[test]
+    fn a_sole_bridges_a_scans_small_holes_but_not_an_edge() {
+        let level =
+            Footing { target_z: 0.0, rise: 0.0, max_step: 0.27, grade: 0.0, overhang: true };
+        // holes up to 10 cm across: a foot over them stands
+        for hole in [0.03, 0.06, 0.1] {
+            let floor = HoledFloor { hole, end: 10.0 };
+            for x in [0.1, 0.13, 0.2, 0.37] {
+                let c = sole_count(&floor, DVec2::new(x, 0.0), DVec2::X, SOLE, &level);
+                assert!(c.fits(), "hole {hole} at {x}: {c:?}");
+            }
+        }
+        // a hole wider than a foot is a hole: the sole is over it
+        let floor = HoledFloor { hole: 0.16, end: 10.0 };
+        let c = sole_count(&floor, DVec2::new(0.1, 0.0), DVec2::X, SOLE, &level);
+        assert!(!c.fits(), "{c:?}");
+        // and the floor's edge stays an edge, holes or not
+        let floor = HoledFloor { hole: 0.06, end: 1.0 };
+        let c = sole_count(&floor, DVec2::new(0.85, 0.0), DVec2::X, SOLE, &level);
+        assert!(c.off > 0 && !c.fits(), "{c:?}");
     }
 
     #[test]
