@@ -113,10 +113,16 @@ fn walkers_get_the_shallow_stairs_riser_and_tread_violations_whatever_the_walk_d
         assert_stair_faults(o, &e);
         if !e.reachable {
             // A stop on the stair names the stair's riser, tread or landing it happened at.
-            // (A walker past the stair's top may stop elsewhere: the ramp and platform edges
-            // of issue 12.)
+            // (A walker past the stair, on its top floor or beyond its plan by more than a
+            // landing, may stop elsewhere.)
             let stop = e.first_violation().expect("the stop");
-            if stop.location[2] > o.truth.stair.top_z - 0.15 {
+            let s = &o.truth.stair;
+            let [x, y, z] = stop.location;
+            let beyond = x < s.min[0] - 1.5
+                || x > s.max[0] + 1.5
+                || y < s.min[1] - 1.5
+                || y > s.max[1] + 1.5;
+            if z > s.top_z - 0.15 || beyond {
                 continue;
             }
             let element = stop.element.as_deref().unwrap_or_default();

@@ -43,6 +43,9 @@ pub fn describe_stop(stop: &gait::StopReason, model: &EnvironmentModel) -> StopD
         );
         return StopDescription { at: Some(at), element, message };
     }
+    if let gait::StopReason::NoFoothold { step, probe, .. } = *stop {
+        return no_foothold(model, step, probe);
+    }
     let value = serde_json::to_value(stop).unwrap_or_default();
     let kind = value.get("kind").and_then(|k| k.as_str()).unwrap_or("stopped").replace('_', " ");
     let position = value.get("position").and_then(|p| p.as_array()).and_then(|a| {
@@ -59,6 +62,48 @@ pub fn describe_stop(stop: &gait::StopReason, model: &EnvironmentModel) -> StopD
         at: position,
         element,
         message: format!("the walk stopped{step}{at}{on}: {kind}"),
+    }
+}
+
+/// Below the stance floor by more than this, the surface under a refused foothold is a
+/// drop (m): the model's step tolerance class, a few centimetres.
+const DROP_M: f64 = 0.05;
+
+/// A walk that found no foothold, told by what lies where the foot would have landed
+/// (`probe`, at the stance floor's height): nothing the scan saw (an area no scanner
+/// covered: a rescan, not the building, would decide), a drop (an open edge), or a surface
+/// the sole does not fit on (too narrow, cluttered).
+fn no_foothold(model: &EnvironmentModel, step: usize, probe: DVec3) -> StopDescription {
+    let under = model.support_below(probe, DROP_M);
+    let (at, why) = match under {
+        None => (
+            probe,
+            "no foothold: the scan shows no walk surface there (an area no scanner saw; a \
+             scan of it would decide)"
+                .to_string(),
+        ),
+        Some(s) if probe.z - s.z > DROP_M => (
+            probe,
+            format!(
+                "no foothold: a drop of {:.0} mm there (an open edge)",
+                (probe.z - s.z) * 1000.0
+            ),
+        ),
+        Some(s) => (
+            DVec3::new(probe.x, probe.y, s.z),
+            "no foothold: no room for the foot there (the surface is too narrow or cluttered)"
+                .to_string(),
+        ),
+    };
+    let element = element_at(model, at);
+    let on = element.as_ref().map(|e| format!(" on {e}")).unwrap_or_default();
+    StopDescription {
+        at: Some(at),
+        element,
+        message: format!(
+            "the walk stopped before step {step} at ({:.2}, {:.2}, {:.2}){on}: {why}",
+            at.x, at.y, at.z
+        ),
     }
 }
 
