@@ -157,6 +157,24 @@ fn in_small_hole(surface: &dyn WalkSurface, xy: DVec2, z: f64) -> bool {
     AXES.iter().any(|&d| on(xy + HOLE_HALF_M * d) && on(xy - HOLE_HALF_M * d))
 }
 
+/// The surface at `xy` near height `z` (within `max_dz`), or where `xy` lies in a hole of
+/// the scan, the surface around it (within twice [`HOLE_HALF_M`], nearest first).
+pub(crate) fn support_near(
+    surface: &dyn WalkSurface,
+    xy: DVec2,
+    z: f64,
+    max_dz: f64,
+) -> Option<pointenv::Support> {
+    surface.support(xy, z, max_dz).or_else(|| {
+        [HOLE_HALF_M, 2.0 * HOLE_HALF_M].iter().find_map(|&r| {
+            (0..8).find_map(|k| {
+                let d = DVec2::from_angle(k as f64 * std::f64::consts::FRAC_PI_4) * r;
+                surface.support(xy + d, z, max_dz)
+            })
+        })
+    })
+}
+
 /// Offsets tried, in order, when a sole does not fit where B2 put it: (along, across) the
 /// heading, m. Small moves first; along before across, since a tread's depth is what a
 /// stair constrains most.
@@ -310,6 +328,15 @@ mod tests {
         let floor = HoledFloor { hole: 0.06, end: 1.0 };
         let c = sole_count(&floor, DVec2::new(0.85, 0.0), DVec2::X, SOLE, &level);
         assert!(c.off > 0 && !c.fits(), "{c:?}");
+    }
+
+    #[test]
+    fn support_near_a_hole_is_the_floor_around_it_and_beyond_an_edge_none() {
+        let floor = HoledFloor { hole: 0.06, end: 1.0 };
+        let hole = DVec2::new(0.4, 0.0);
+        assert!(floor.support(hole, 0.0, 0.2).is_none());
+        assert!(support_near(&floor, hole, 0.0, 0.2).is_some_and(|s| s.z == 0.0));
+        assert!(support_near(&floor, DVec2::new(1.3, 0.0), 0.0, 0.2).is_none());
     }
 
     #[test]

@@ -13,7 +13,7 @@ use crate::curves::{step_curves, wrap, StepInput, SwingPath};
 use crate::database::KeyframeDatabase;
 use crate::error::{Error, Result};
 use crate::foothold::{Foothold, FootholdHit, FootholdProbe, MostPoints};
-use crate::footing::{fitting_heel, sole_count, Footing, Sole, FOOT_BREADTH_PER_STATURE};
+use crate::footing::{self, fitting_heel, sole_count, Footing, Sole, FOOT_BREADTH_PER_STATURE};
 use crate::kinematics::{flat_foot_length, toe_contact_on_slope};
 use crate::kinematics::{leg_points_of, StanceContact};
 use crate::motion::step_frames;
@@ -655,9 +655,10 @@ impl Walker {
         self.profile.keyframe(first_swing, 0).apply_to(&mut pose, heading);
         pose.root_position = DVec3::new(position.x, position.y, 0.0);
         let heel = leg_points_of(sk, &pose, stance).heel;
-        let support = surface
-            .support(heel.truncate(), position.z, options.max_step_height)
-            .ok_or(Error::StartOffSurface { position })?;
+        // (a heel in a hole of a sparse scan stands on the floor around it)
+        let support =
+            footing::support_near(surface, heel.truncate(), position.z, options.max_step_height)
+                .ok_or(Error::StartOffSurface { position })?;
         pose.root_position.z += support.z - heel.z;
         // The keyframe's trailing toe need not touch the floor exactly (mean joint angles on
         // this body's proportions): put it there with the leg's IK, the pelvis fixed.
