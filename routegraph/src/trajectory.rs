@@ -367,6 +367,10 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
             if (b.z - a.z).abs() < least && g <= gp.flat_grade {
                 continue;
             }
+            let jump = crossing(self.env, a, b, g).step;
+            if jump <= least {
+                continue;
+            }
             // the largest level change the route's own edges at these nodes cross
             let walked = (lo.saturating_sub(1)..=hi)
                 .filter(|&e| e + 1 < self.pos.len())
@@ -375,7 +379,7 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
                     crossing(self.env, self.pos[e], self.pos[e + 1], g).step
                 })
                 .fold(0.0, f64::max);
-            if crossing(self.env, a, b, g).step > walked + least {
+            if jump > walked + least {
                 cut.extend(lo..=hi);
             }
         }
