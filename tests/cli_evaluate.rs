@@ -170,3 +170,37 @@ fn evaluate_audits_the_stair_for_a_walker_and_a_refused_wheelchair() {
     assert_eq!(blocking["element"], "stair 0 riser 0", "{blocking}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The default office in whole-building mode: every walking profile reaches the entrance
+/// from every named place (what this building has against people on foot, a threshold, a
+/// 1:8 ramp, a 0.75 m door, stops none of them; the walk never steps off the ramp's open
+/// side), and each of the wheelchair's refusals names what refuses it: the 1:8 ramp, the
+/// stair or a passage narrower than the chair.
+#[test]
+fn in_the_default_office_every_walker_reaches_the_entrance_from_everywhere() {
+    let dir = temp_dir("building-walkers");
+    let report = dir.join("report");
+    let (code, out, err) = scanwalk(&[
+        "evaluate",
+        "--building",
+        "--no-scene",
+        "--json",
+        "--report",
+        report.to_str().expect("path"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON");
+    let rows = v["rows"].as_array().expect("rows");
+    assert!(rows.len() >= 100, "{} rows", rows.len());
+    for r in rows {
+        let why = &r["blocking"]["message"];
+        if r["profile"] != "wheelchair" {
+            assert_eq!(r["reachable"], true, "{} / {}: {why}", r["pair"], r["profile"]);
+        } else if r["reachable"] != true {
+            let why = why.as_str().unwrap_or_default();
+            let named = ["ramp 1", "stair 0", "narrower"].iter().any(|n| why.contains(n));
+            assert!(named, "{}: {why}", r["pair"]);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
