@@ -23,7 +23,8 @@
 //!    clearance at its ends and, where an obstacle could come nearer, at its middle. A
 //!    surface must lie under the middle, unless the surfaces on both sides continue into
 //!    each other without a step: then the edge crosses a strip the scan missed, and is
-//!    marked [`Edge::over_gap`].
+//!    marked [`Edge::over_gap`]. A way that leaves a ramp by its open side is no edge,
+//!    whatever the heights at its ends: the drop there grows along the side (`off_side`).
 //! 4. **Gaps.** Parts that no way without steps joins are joined across longer strips the
 //!    scan missed (a blind spot under a scanner), up to [`GraphParams::max_gap_m`], where
 //!    nothing was seen below the strip (a hole would show the floor under it).

@@ -18,7 +18,8 @@
 //!    falls back to that node's position.
 //! 5. Where two consecutive points lie across a level change that the route's edges there
 //!    do not cross (the corner of a ramp's open side, cut by the taut string), the discs of
-//!    their nodes shrink and the line is drawn again.
+//!    their nodes halve and the line is drawn again; where it still does after a few
+//!    rounds, the line runs through those nodes, along the route.
 
 use glam::{DVec2, DVec3};
 use pointenv::{ObstacleQuery, WalkSurface};
