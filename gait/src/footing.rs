@@ -139,8 +139,10 @@ pub fn sole_count(
 
 /// Half the widest gap in a scanned surface that a sole bridges (m): holes a scan leaves
 /// in a sparsely covered floor (far from the scanners, or behind furniture) are a few
-/// centimetres across; a foot is 9–10 cm wide and 25 cm long, and nothing a foot could
-/// fall into or catch in is narrower than this.
+/// centimetres across, and a foot 9–10 cm wide and 25 cm long rests on the surface around
+/// a hole up to about its breadth. Whether a real opening that small is allowed is a
+/// finding of the rules (ADA 2010 §302.3: openings may not pass a ½ in sphere), not of
+/// the walk.
 const HOLE_HALF_M: f64 = 0.06;
 
 /// True when `xy` lies in a hole of the surface at height `z` narrower than
