@@ -4,11 +4,26 @@
 
 use dhm::{Body, Sex};
 use gait::testing::ProfileSurface;
-use gait::{Speed, StairPattern, WalkOptions, Walker};
+use gait::{Speed, StairPattern, Walk, WalkOptions, Walker};
 use glam::DVec3;
 
 fn walker() -> Walker {
     Walker::with_bundled(Body::new(1.65, Sex::Female, None).unwrap(), Speed::Free).unwrap()
+}
+
+/// Every heel strike of `walk` on the ramp's surface within 5 mm (`what` names the case).
+fn assert_heels_on(ramp: &ProfileSurface, walk: &Walk, what: &str) {
+    for (k, s) in walk.steps.iter().enumerate() {
+        let h = s.heel_strike;
+        let g = ramp.height(h.x).unwrap();
+        assert!((h.z - g).abs() < 0.005, "{what}step {k}: heel {:.4} vs surface {:.4}", h.z, g);
+    }
+}
+
+/// The strides of the steps of `walk` whose heel strikes at x between `from` and `to`.
+fn strides_between(walk: &Walk, from: f64, to: f64) -> Vec<f64> {
+    let on = |s: &&gait::StepRecord| s.heel_strike.x > from && s.heel_strike.x < to;
+    walk.steps.iter().filter(on).map(|s| s.stride).collect()
 }
 
 #[test]
@@ -19,11 +34,7 @@ fn walks_up_and_down_a_1_in_12_ramp() {
     for path in [[bottom, top], [top, bottom]] {
         let walk = walker().walk(&ramp, &path, &WalkOptions::default()).unwrap();
         assert!(walk.reached, "{:?}", walk.stop);
-        for (k, s) in walk.steps.iter().enumerate() {
-            let h = s.heel_strike;
-            let g = ramp.height(h.x).unwrap();
-            assert!((h.z - g).abs() < 0.005, "step {k}: heel {:.4} vs surface {:.4}", h.z, g);
-        }
+        assert_heels_on(&ramp, &walk, "");
         assert!(walk.steps.iter().all(|s| s.stair.is_none()));
     }
 }
@@ -38,12 +49,7 @@ fn steps_shorten_on_a_steep_ramp() {
     let path = [DVec3::new(-1.5, 0.0, 0.0), DVec3::new(x + 1.5, 0.0, z)];
     let walk = walker().walk(&ramp, &path, &WalkOptions::default()).unwrap();
     assert!(walk.reached, "{:?}", walk.stop);
-    let on_ramp: Vec<f64> = walk
-        .steps
-        .iter()
-        .filter(|s| s.heel_strike.x > 0.5 && s.heel_strike.x < x - 0.5)
-        .map(|s| s.stride)
-        .collect();
+    let on_ramp = strides_between(&walk, 0.5, x - 0.5);
     let level = walk.steps[1].stride;
     assert!(!on_ramp.is_empty() && on_ramp.iter().all(|w| *w < level), "{on_ramp:?} vs {level}");
 }
@@ -70,19 +76,13 @@ fn a_step_to_walker_strides_up_and_down_ramps_without_joining_its_feet() {
         for path in [[bottom, top], [top, bottom]] {
             let walk = walker.walk(&ramp, &path, &options).unwrap();
             assert!(walk.reached, "1:{run} {stature}: {:?}", walk.stop);
+            let what = format!("1:{run} {stature}: ");
             for (k, s) in walk.steps.iter().enumerate() {
-                assert!(s.stair.is_none(), "1:{run} {stature}: step {k} is a stair step");
-                let g = ramp.height(s.heel_strike.x).unwrap();
-                let h = s.heel_strike.z;
-                assert!((h - g).abs() < 0.005, "1:{run} {stature}: step {k}: {h:.4} vs {g:.4}");
+                assert!(s.stair.is_none(), "{what}step {k} is a stair step");
             }
+            assert_heels_on(&ramp, &walk, &what);
             // strides, not feet joined: on average more than half the level stride
-            let on_ramp: Vec<f64> = walk
-                .steps
-                .iter()
-                .filter(|s| s.heel_strike.x > 0.3 && s.heel_strike.x < x - 0.3)
-                .map(|s| s.stride)
-                .collect();
+            let on_ramp = strides_between(&walk, 0.3, x - 0.3);
             let mean = on_ramp.iter().sum::<f64>() / on_ramp.len().max(1) as f64;
             assert!(mean > 0.5 * walk.steps[1].stride, "1:{run} {stature}: {on_ramp:?}");
         }
