@@ -250,6 +250,9 @@ struct Ctx<'a, W: ?Sized> {
     /// a point may lie from it (its clearance less the half-width); along the flight it
     /// keeps within the disc, so on the tread.
     across: Vec<Option<(DVec2, f64)>>,
+    /// The level change each route edge k → k+1 crosses ([`crossing`]), measured the
+    /// first time step 5 asks for it: the rounds ask for the same edges again.
+    edge_change: Vec<std::cell::OnceCell<f64>>,
 }
 
 impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
@@ -288,7 +291,8 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
                 Some((t, disc_radius(nodes[k].radius_m, w, margin)))
             })
             .collect();
-        Self { env, graph, pos, centres, rho, reach, risers, across }
+        let edge_change = vec![std::cell::OnceCell::new(); pos.len().saturating_sub(1)];
+        Self { env, graph, pos, centres, rho, reach, risers, across, edge_change }
     }
 
     /// Steps 2–4: the taut line through the discs, smoothed, resampled, each point with
@@ -345,7 +349,9 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
             // the nodes from the last one placed up to this one, each once
             let from = out.last().map_or(0, |&(j, _)| j + 1).min(k);
             for j in from..=k {
-                if cut.binary_search(&j).is_ok() && out.last().is_none_or(|&(i, _)| i != j) {
+                if cut.binary_search(&j).is_ok()
+                    && out.last().is_none_or(|&(placed, _)| placed != j)
+                {
                     out.push((j, self.pos[j]));
                 }
             }
@@ -360,6 +366,12 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
         let gp = self.graph.params();
         let least = least_drop(gp);
         let grade = |k: usize| self.graph.node(route.nodes[k]).map_or(0.0, |n| n.grade());
+        let edge_change = |e: usize| {
+            *self.edge_change[e].get_or_init(|| {
+                let g = grade(e).max(grade(e + 1));
+                crossing(self.env, self.pos[e], self.pos[e + 1], g).step
+            })
+        };
         let mut cut = Vec::new();
         for w in line.windows(2) {
             let ((ka, a), (kb, b)) = (w[0], w[1]);
@@ -374,11 +386,8 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
             }
             // the largest level change the route's own edges at these nodes cross
             let walked = (lo.saturating_sub(1)..=hi)
-                .filter(|&e| e + 1 < self.pos.len())
-                .map(|e| {
-                    let g = grade(e).max(grade(e + 1));
-                    crossing(self.env, self.pos[e], self.pos[e + 1], g).step
-                })
+                .filter(|&e| e < self.edge_change.len())
+                .map(edge_change)
                 .fold(0.0, f64::max);
             if jump > walked + least {
                 cut.extend(lo..=hi);
