@@ -66,7 +66,8 @@ pub fn describe_stop(stop: &gait::StopReason, model: &EnvironmentModel) -> StopD
 }
 
 /// Below the stance floor by more than this, the surface under a refused foothold is a
-/// drop (m): the model's step tolerance class, a few centimetres.
+/// drop (m): 5 cm, above the environment model's default step tolerance (3 cm, the most
+/// one surface's neighbouring columns differ) and a floor's scan noise.
 const DROP_M: f64 = 0.05;
 
 /// A walk that found no foothold, told by what lies where the foot would have landed
