@@ -2,9 +2,13 @@
 """Side by side with Open3D: the same files, the same run, ratios first.
 
 For each cloud file, times Open3D's `voxel_down_sample(0.05)` + `estimate_normals(KNN 30)`
-(reading excluded) and `scanwalk model FILE --json` (every stage it reports except `read`),
-alternating the two `--repeat` times, and prints the medians and their ratio (Open3D time /
-scanwalk time: above 1 means scanwalk is faster), with the machine's load before and after.
+(reading excluded, and its reading on its own) and `scanwalk model FILE --json` (every
+stage it reports except a separate `read`: scanwalk reads while it voxelizes, so its
+`bounds` and `voxel` stages include reading the file twice), alternating the two
+`--repeat` times, and prints the medians and two ratios (Open3D time / scanwalk time:
+above 1 means scanwalk is faster): Open3D without its reading against scanwalk with its
+own (`ratio`, the conservative one), and both with reading (`ratio_with_read`), with the
+machine's load before and after.
 
     python3 benches/open3d_compare.py [--scanwalk target/release/scanwalk] [--repeat 3]
         [--json] FILE...
@@ -38,8 +42,10 @@ def load_average():
 
 
 def time_open3d(o3d, path):
-    """Seconds of voxel + normals (not reading), and the points before and after."""
+    """Seconds of reading and of voxel + normals, and the points before and after."""
+    start = time.perf_counter()
     cloud = o3d.io.read_point_cloud(path)
+    read = time.perf_counter() - start
     n_in = len(cloud.points)
     if n_in == 0:
         raise RuntimeError(f"{path}: Open3D read no points")
@@ -48,7 +54,7 @@ def time_open3d(o3d, path):
     mid = time.perf_counter()
     down.estimate_normals(o3d.geometry.KDTreeSearchParamKNN(KNN))
     end = time.perf_counter()
-    return {"voxel": mid - start, "normals": end - mid, "total": end - start,
+    return {"read": read, "voxel": mid - start, "normals": end - mid, "total": end - start,
             "points": n_in, "q": len(down.points)}
 
 
@@ -96,13 +102,15 @@ def main():
             o3d_runs.append(time_open3d(o3d, path))
             sw_runs.append(time_scanwalk(args.scanwalk, path))
         o3d_med = statistics.median(r["total"] for r in o3d_runs)
+        o3d_read = statistics.median(r["read"] for r in o3d_runs)
         sw_med = statistics.median(r["total"] for r in sw_runs)
         stages = {k: statistics.median(r["stages"][k] for r in sw_runs)
                   for k in sw_runs[0]["stages"]}
         report["clouds"].append({
             "file": path, "points": sw_runs[0]["points"], "q": sw_runs[0]["q"],
             "open3d_q": o3d_runs[0]["q"], "ratio": o3d_med / sw_med,
-            "open3d_s": o3d_med,
+            "ratio_with_read": (o3d_med + o3d_read) / sw_med,
+            "open3d_s": o3d_med, "open3d_read_s": o3d_read,
             "open3d_voxel_s": statistics.median(r["voxel"] for r in o3d_runs),
             "open3d_normals_s": statistics.median(r["normals"] for r in o3d_runs),
             "scanwalk_s": sw_med, "scanwalk_stages_s": stages,
@@ -117,8 +125,10 @@ def main():
           f"load {report['load_before']:.2f} -> {report['load_after']:.2f}  "
           f"medians of {args.repeat}")
     for c in report["clouds"]:
-        print(f"{c['file']}: ratio {c['ratio']:.2f}x  (Open3D voxel+normals {c['open3d_s']:.3f} s "
-              f"= {c['open3d_voxel_s']:.3f} + {c['open3d_normals_s']:.3f}; scanwalk model "
+        print(f"{c['file']}: ratio {c['ratio']:.2f}x, with reading {c['ratio_with_read']:.2f}x  "
+              f"(Open3D voxel+normals {c['open3d_s']:.3f} s "
+              f"= {c['open3d_voxel_s']:.3f} + {c['open3d_normals_s']:.3f}, reading "
+              f"{c['open3d_read_s']:.3f}; scanwalk model "
               f"{c['scanwalk_s']:.3f} s)  points {c['points']} -> Q {c['q']} "
               f"(Open3D {c['open3d_q']}), scanwalk {c['scanwalk_ns_per_q']:.0f} ns per Q point")
         print("    scanwalk stages: " + ", ".join(

@@ -161,7 +161,8 @@ pub struct ModelSummary {
     /// Edges of G_N, when it was built.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub graph_edges: Option<usize>,
-    /// Seconds per stage, in order: `read`, the model's stages, `graph`.
+    /// Seconds per stage, in order: the model's stages (for a file, `bounds` and `voxel`
+    /// read it while voxelizing), then `graph`.
     pub seconds: serde_json::Map<String, serde_json::Value>,
     /// The process's peak resident memory (bytes) when the summary was made, where the
     /// system tells it (Linux: `VmHWM` in `/proc/self/status`).

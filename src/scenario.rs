@@ -45,7 +45,8 @@ pub struct Building {
     pub graph: RouteGraph,
     /// Named places (the synthetic building's truth, or the truth file beside a cloud).
     pub places: BTreeMap<String, DVec3>,
-    /// Seconds per stage, in order (`synth` or `read`, the model's stages, `graph`).
+    /// Seconds per stage, in order (`synth` for a synthetic building, the model's stages,
+    /// `graph`); a file's reading is in its model's `bounds` and `voxel` stages.
     pub seconds: Vec<(String, f64)>,
     /// Records read from the file (points generated for a synthetic building).
     pub points_read: u64,
@@ -64,23 +65,28 @@ impl Building {
         Self::from_cloud(&cloud, &EnvironmentBuilder::default(), places, seconds, &mut |_| {})
     }
 
-    /// Read `path` and model it; places come from `<path>.truth.json` when it exists.
-    /// `progress` hears each stage's name, and `(done, total)` bytes while reading.
+    /// Model the cloud file at `path` while it streams from disk (it is read twice, for
+    /// its extent and to voxelize, and never held whole: memory follows Q, not the file;
+    /// see [`EnvironmentBuilder::build_streamed`]); places come from `<path>.truth.json`
+    /// when it exists. `progress` hears each stage's name, and `(done, total)` while
+    /// each pass reads.
     pub fn read(
         path: &Path,
         options: &ReadOptions,
         builder: &EnvironmentBuilder,
         progress: &mut dyn FnMut(Progress),
     ) -> Result<Building, ScenarioError> {
-        let t = Instant::now();
-        let read = io::read_cloud_with_progress(path, options, &mut |done, total| {
-            progress(Progress::Reading { done, total })
-        })?;
-        let seconds = vec![("read".to_string(), t.elapsed().as_secs_f64())];
+        let reading = std::cell::RefCell::new(&mut *progress);
+        let mut file = io::CloudFile::new(path, options)
+            .with_progress(|done, total| (reading.borrow_mut())(Progress::Reading { done, total }));
+        let model = builder
+            .build_streamed(&mut file, &mut |s| (reading.borrow_mut())(Progress::Stage(s)))?;
+        let (points_read, points_dropped) = (file.points_read(), file.points_dropped());
+        drop(file);
         let places = places_beside(path);
-        let mut b = Self::from_cloud(&read.cloud, builder, places, seconds, progress)?;
-        b.points_read = read.points_read;
-        b.points_dropped = read.points_dropped;
+        let mut b = Self::from_model(model, places, Vec::new(), progress)?;
+        b.points_read = points_read;
+        b.points_dropped = points_dropped;
         Ok(b)
     }
 
@@ -89,24 +95,29 @@ impl Building {
         cloud: &PointCloud,
         builder: &EnvironmentBuilder,
         places: BTreeMap<String, DVec3>,
-        mut seconds: Vec<(String, f64)>,
+        seconds: Vec<(String, f64)>,
         progress: &mut dyn FnMut(Progress),
     ) -> Result<Building, ScenarioError> {
         let model = builder.build_with_progress(cloud, &mut |s| progress(Progress::Stage(s)))?;
+        let mut b = Self::from_model(model, places, seconds, progress)?;
+        b.points_read = cloud.len() as u64;
+        Ok(b)
+    }
+
+    /// The route graph of `model`; `seconds` are the stages before the model's.
+    fn from_model(
+        model: EnvironmentModel,
+        places: BTreeMap<String, DVec3>,
+        mut seconds: Vec<(String, f64)>,
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Building, ScenarioError> {
         seconds.extend(model.stats().seconds.iter().cloned());
         progress(Progress::Stage("graph"));
         let t = Instant::now();
         let params = GraphParams::for_environment(model.params());
         let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs())?;
         seconds.push(("graph".to_string(), t.elapsed().as_secs_f64()));
-        Ok(Building {
-            points_dropped: 0,
-            points_read: cloud.len() as u64,
-            model,
-            graph,
-            places,
-            seconds,
-        })
+        Ok(Building { points_dropped: 0, points_read: 0, model, graph, places, seconds })
     }
 
     /// `X,Y,Z` in metres, or a named place.

@@ -90,6 +90,15 @@ pub enum Error {
         /// Minimum needed.
         needed: usize,
     },
+    /// A streamed source delivered other points on its second pass than on its first (a
+    /// file changed while it was modelled).
+    #[error("the cloud changed while it was read: {first} finite points on the first pass, {second} on the second")]
+    SourceChanged {
+        /// Finite points of the first pass.
+        first: u64,
+        /// Finite points of the second.
+        second: u64,
+    },
     /// No walk surface was found: no near-horizontal patch large enough to stand on.
     #[error("no walk surface found among {q_points} points (largest near-horizontal patch: {largest_patch_m2:.2} m²); check the up axis and units")]
     NoWalkSurface {

@@ -16,7 +16,7 @@ pub mod model;
 pub mod query;
 pub mod synth;
 
-pub use cloud::PointCloud;
+pub use cloud::{PointCloud, PointSource};
 pub use error::{Error, Result};
 pub use model::{EnvironmentBuilder, EnvironmentModel, PointClass, Ramp, Region, Segment, Stair};
 pub use query::{

@@ -78,7 +78,13 @@ pub(crate) fn read<R: Read + Seek>(src: R, ctx: &mut Ctx<'_>) -> crate::Result<R
         .map(|pc| ctx.len.saturating_mul(8) / min_record_bits(&pc.prototype).max(1))
         .fold(0, u64::saturating_add);
     let colors = if has_color { ColorKind::Narrow } else { ColorKind::None };
-    let mut sink = PointSink::new(ctx.opts, capacity(total, max_points), has_intensity, colors);
+    let mut sink = PointSink::new(
+        ctx.opts,
+        ctx.stream.take(),
+        capacity(total, max_points),
+        has_intensity,
+        colors,
+    );
     let mut done = 0u64;
     for (k, pc) in clouds.iter().enumerate() {
         let name = pc.name.clone().unwrap_or_else(|| format!("#{}", k + 1));

@@ -148,7 +148,8 @@ where
     }
     let has_color = header.point_format().has_color;
     let colors = if has_color { ColorKind::Wide } else { ColorKind::None };
-    let mut sink = PointSink::new(ctx.opts, capacity(n, max_points), true, colors);
+    let mut sink =
+        PointSink::new(ctx.opts, ctx.stream.take(), capacity(n, max_points), true, colors);
     let mut done = 0u64;
     while done < n {
         let fill = |reader: &mut ::las::Reader, pd: &mut ::las::PointData| {

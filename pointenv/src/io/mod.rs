@@ -78,6 +78,8 @@ pub(crate) struct Ctx<'a> {
     pub(crate) len: u64,
     pub(crate) opts: &'a ReadOptions,
     pub(crate) progress: &'a mut dyn FnMut(u64, u64),
+    /// Where a streaming read hands its chunks of positions; `None` reads into a cloud.
+    pub(crate) stream: Option<transform::Consumer<'a>>,
 }
 
 /// The name errors give to in-memory input.
@@ -141,11 +143,127 @@ pub fn read_cloud_with_progress(
     let io = |e| Error::Io { path: path.to_path_buf(), source: e };
     let file = File::open(path).map_err(io)?;
     let len = file.metadata().map_err(io)?.len();
-    let mut ctx = Ctx { path, len, opts, progress };
+    let mut ctx = Ctx { path, len, opts, progress, stream: None };
+    read_file(file, format, &mut ctx)
+}
+
+/// Streams a point cloud file: hands its points, in the project's frame and in file order,
+/// to `consumer` in chunks of up to 65,536 as they are decoded, so that the cloud is never
+/// held whole (memory is a chunk, whatever the file's size). Non-finite points are dropped
+/// and counted as by [`read_cloud`]; intensity and colour are not kept. The returned
+/// [`ReadResult`] has the counts and an empty cloud. `progress` is as for
+/// [`read_cloud_with_progress`].
+///
+/// Every format streams except what its crate holds whole: a PCD `binary_compressed` body
+/// (one LZF block, decompressed whole by pcd-rs) and an E57 file's own buffers.
+///
+/// # Errors
+///
+/// As [`read_cloud`]; an error may come after some chunks were delivered.
+///
+/// # Example
+///
+/// ```
+/// use pointenv::io::{stream_cloud, ReadOptions};
+///
+/// # fn main() -> pointenv::Result<()> {
+/// let path = std::env::temp_dir().join(format!("pointenv-stream-{}.xyz", std::process::id()));
+/// std::fs::write(&path, "0 0 0\n1 0 0\nnan 0 0\n0 1 0\n").unwrap();
+/// let mut highest = f64::NEG_INFINITY;
+/// let read = stream_cloud(&path, &ReadOptions::default(), &mut |_, _| {}, &mut |chunk| {
+///     highest = chunk.iter().fold(highest, |h, p| h.max(p.y));
+/// })?;
+/// assert_eq!((read.points_read, read.points_dropped), (4, 1));
+/// assert!(read.cloud.is_empty());
+/// assert_eq!(highest, 1.0);
+/// # std::fs::remove_file(&path).ok();
+/// # Ok(())
+/// # }
+/// ```
+pub fn stream_cloud(
+    path: &Path,
+    opts: &ReadOptions,
+    progress: &mut dyn FnMut(u64, u64),
+    consumer: &mut dyn FnMut(&[DVec3]),
+) -> Result<ReadResult> {
+    let format = match opts.format {
+        Some(f) => f,
+        None => Format::from_path(path)
+            .ok_or_else(|| Error::UnknownFormat { path: path.to_path_buf() })?,
+    };
+    let io = |e| Error::Io { path: path.to_path_buf(), source: e };
+    let file = File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    let mut ctx = Ctx { path, len, opts, progress, stream: Some(consumer) };
+    read_file(file, format, &mut ctx)
+}
+
+/// A point cloud file as a [`PointSource`](crate::PointSource): each pass streams it from
+/// disk with [`stream_cloud`], so a scan larger than memory can be modelled with
+/// [`EnvironmentBuilder::build_streamed`](crate::EnvironmentBuilder::build_streamed).
+///
+/// ```
+/// use pointenv::io::{CloudFile, ReadOptions};
+/// use pointenv::EnvironmentBuilder;
+///
+/// # fn main() -> pointenv::Result<()> {
+/// // A 4 m × 3 m floor every 2 cm, as text.
+/// let path = std::env::temp_dir().join(format!("pointenv-cloudfile-{}.xyz", std::process::id()));
+/// let text: String = (0..200)
+///     .flat_map(|i| (0..150).map(move |j| format!("{} {} 0\n", i as f64 * 0.02, j as f64 * 0.02)))
+///     .collect();
+/// std::fs::write(&path, text).unwrap();
+/// let opts = ReadOptions::default();
+/// let mut file = CloudFile::new(&path, &opts);
+/// let model = EnvironmentBuilder::default().build_streamed(&mut file, &mut |_| {})?;
+/// assert_eq!(file.points_read(), 30_000);
+/// assert!((model.walkable_area_m2() - 12.0).abs() < 0.5);
+/// # std::fs::remove_file(&path).ok();
+/// # Ok(())
+/// # }
+/// ```
+pub struct CloudFile<'a> {
+    path: &'a Path,
+    opts: &'a ReadOptions,
+    progress: Box<dyn FnMut(u64, u64) + 'a>,
+    last: Option<ReadResult>,
+}
+
+impl<'a> CloudFile<'a> {
+    /// The file at `path`, read with `opts`.
+    pub fn new(path: &'a Path, opts: &'a ReadOptions) -> Self {
+        Self { path, opts, progress: Box::new(|_, _| {}), last: None }
+    }
+
+    /// Calls `progress(done, total)` during each pass, as [`read_cloud_with_progress`].
+    pub fn with_progress(mut self, progress: impl FnMut(u64, u64) + 'a) -> Self {
+        self.progress = Box::new(progress);
+        self
+    }
+
+    /// Records the last pass read, kept or dropped (0 before the first).
+    pub fn points_read(&self) -> u64 {
+        self.last.as_ref().map_or(0, |r| r.points_read)
+    }
+
+    /// Records the last pass dropped as non-finite.
+    pub fn points_dropped(&self) -> u64 {
+        self.last.as_ref().map_or(0, |r| r.points_dropped)
+    }
+}
+
+impl crate::PointSource for CloudFile<'_> {
+    fn for_each_chunk(&mut self, chunk: &mut dyn FnMut(&[DVec3])) -> Result<()> {
+        self.last = Some(stream_cloud(self.path, self.opts, &mut *self.progress, chunk)?);
+        Ok(())
+    }
+}
+
+fn read_file(file: File, format: Format, ctx: &mut Ctx<'_>) -> Result<ReadResult> {
     let src = BufReader::with_capacity(1 << 16, file);
     match format {
-        Format::Las | Format::Laz => las::read(src, &mut ctx),
-        _ => read_seekable(src, format, &mut ctx),
+        Format::Las | Format::Laz => las::read(src, ctx),
+        _ => read_seekable(src, format, ctx),
     }
 }
 
@@ -163,7 +281,8 @@ pub fn read_cloud_from_bytes(
 ) -> Result<ReadResult> {
     let path = PathBuf::from(MEMORY);
     let mut progress = |_, _| {};
-    let mut ctx = Ctx { path: &path, len: bytes.len() as u64, opts, progress: &mut progress };
+    let mut ctx =
+        Ctx { path: &path, len: bytes.len() as u64, opts, progress: &mut progress, stream: None };
     match format {
         Format::Las | Format::Laz => las::read(Cursor::new(bytes.to_vec()), &mut ctx),
         _ => read_seekable(Cursor::new(bytes), format, &mut ctx),
@@ -177,7 +296,8 @@ pub fn read_cloud_from_bytes(
 pub fn read_ply_generic_from_bytes(bytes: &[u8], opts: &ReadOptions) -> Result<ReadResult> {
     let path = PathBuf::from(MEMORY);
     let mut progress = |_, _| {};
-    let mut ctx = Ctx { path: &path, len: bytes.len() as u64, opts, progress: &mut progress };
+    let mut ctx =
+        Ctx { path: &path, len: bytes.len() as u64, opts, progress: &mut progress, stream: None };
     ply::read(Cursor::new(bytes), &mut ctx, true)
 }
 

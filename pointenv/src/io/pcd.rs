@@ -143,7 +143,13 @@ pub(crate) fn read<R: BufRead + Seek>(mut src: R, ctx: &mut Ctx<'_>) -> crate::R
 
     let has_color = w.packed_rgb.is_some() || w.rgb.is_some();
     let colors = if has_color { ColorKind::Narrow } else { ColorKind::None };
-    let mut sink = PointSink::new(ctx.opts, capacity(n, max_points), w.intensity.is_some(), colors);
+    let mut sink = PointSink::new(
+        ctx.opts,
+        ctx.stream.take(),
+        capacity(n, max_points),
+        w.intensity.is_some(),
+        colors,
+    );
     let names: Vec<(&str, ValueKind)> = fields.iter().map(|f| (f.name.as_str(), f.kind)).collect();
     let progress = &mut *ctx.progress;
     let bad = |i: u64, e: pcd_rs::Error| match e {

@@ -58,7 +58,7 @@ pub(crate) fn read<R: BufRead>(
     let min_vertex = min_record_bytes(vdef, header.encoding);
     let cap = capacity(count, body / min_vertex.max(1));
     let colors = if has_c { ColorKind::Narrow } else { ColorKind::None };
-    let mut sink = PointSink::new(ctx.opts, cap, has_i, colors);
+    let mut sink = PointSink::new(ctx.opts, ctx.stream.take(), cap, has_i, colors);
 
     let mut line_no = header_lines;
     for def in header.elements.values().take(vertex_at) {

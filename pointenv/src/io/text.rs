@@ -177,7 +177,13 @@ pub(crate) fn read<R: BufRead>(mut src: R, ctx: &mut Ctx<'_>) -> crate::Result<R
                 // The first line's length estimates the number of lines.
                 let cap = capacity(total / (t.len() as u64 + 1).max(6) + 16, total / 6);
                 let colors = if cols.rgb.is_some() { ColorKind::Wide } else { ColorKind::None };
-                let sink = PointSink::new(ctx.opts, cap, cols.intensity.is_some(), colors);
+                let sink = PointSink::new(
+                    ctx.opts,
+                    ctx.stream.take(),
+                    cap,
+                    cols.intensity.is_some(),
+                    colors,
+                );
                 let l = layout.insert((sep, cols, sink));
                 (l.0, l.1, &mut l.2)
             }

@@ -29,10 +29,23 @@ impl FrameTransform {
 }
 
 /// Collects points as a reader decodes them: transforms each, drops non-finite ones and
-/// counts both, keeping the attribute vectors aligned with the positions.
-#[derive(Debug)]
-pub(crate) struct PointSink {
+/// counts both. Into a [`PointCloud`], keeping the attribute vectors aligned with the
+/// positions, or, streaming, in chunks of positions handed to a consumer as they fill (the
+/// cloud is never held whole; attributes are not kept).
+pub(crate) struct PointSink<'a> {
     tf: FrameTransform,
+    store: Store<'a>,
+    read: u64,
+    dropped: u64,
+}
+
+enum Store<'a> {
+    Cloud(Box<CloudStore>),
+    Stream { chunk: Vec<DVec3>, consumer: Consumer<'a> },
+}
+
+#[derive(Debug, Default)]
+struct CloudStore {
     positions: Vec<DVec3>,
     intensity: Option<Vec<f32>>,
     colors: Option<Vec<[u8; 3]>>,
@@ -40,9 +53,13 @@ pub(crate) struct PointSink {
     /// channel exceeds 255, else divided by 257.
     wide_colors: Option<Vec<[u16; 3]>>,
     wide_max: u16,
-    read: u64,
-    dropped: u64,
 }
+
+/// Where a streaming read hands its chunks of positions.
+pub(crate) type Consumer<'a> = &'a mut dyn FnMut(&[DVec3]);
+
+/// Positions a streaming sink hands its consumer at a time.
+pub(crate) const STREAM_CHUNK: usize = 1 << 16;
 
 /// How a reader delivers colours.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,23 +72,27 @@ pub(crate) enum ColorKind {
     Wide,
 }
 
-impl PointSink {
+impl<'a> PointSink<'a> {
+    /// A sink into a cloud of `capacity` points (the reader's checked estimate), or into
+    /// `stream` when given (then `capacity` and the attributes are ignored).
     pub(crate) fn new(
         opts: &ReadOptions,
+        stream: Option<Consumer<'a>>,
         capacity: usize,
         has_intensity: bool,
         colors: ColorKind,
     ) -> Self {
-        Self {
-            tf: FrameTransform::new(opts),
-            positions: Vec::with_capacity(capacity),
-            intensity: has_intensity.then(|| Vec::with_capacity(capacity)),
-            colors: (colors == ColorKind::Narrow).then(|| Vec::with_capacity(capacity)),
-            wide_colors: (colors == ColorKind::Wide).then(|| Vec::with_capacity(capacity)),
-            wide_max: 0,
-            read: 0,
-            dropped: 0,
-        }
+        let store = match stream {
+            Some(consumer) => Store::Stream { chunk: Vec::with_capacity(STREAM_CHUNK), consumer },
+            None => Store::Cloud(Box::new(CloudStore {
+                positions: Vec::with_capacity(capacity),
+                intensity: has_intensity.then(|| Vec::with_capacity(capacity)),
+                colors: (colors == ColorKind::Narrow).then(|| Vec::with_capacity(capacity)),
+                wide_colors: (colors == ColorKind::Wide).then(|| Vec::with_capacity(capacity)),
+                wide_max: 0,
+            })),
+        };
+        Self { tf: FrameTransform::new(opts), store, read: 0, dropped: 0 }
     }
 
     /// Records read so far.
@@ -79,58 +100,87 @@ impl PointSink {
         self.read
     }
 
-    /// Adds a point with 8-bit colour (ignored when the sink has no colours). Returns false
-    /// when it was dropped as non-finite.
+    /// Adds a point with 8-bit colour (ignored when the sink keeps no colours).
     #[inline]
-    pub(crate) fn push(&mut self, p: DVec3, intensity: f32, color: [u8; 3]) -> bool {
-        self.read += 1;
-        let q = self.tf.apply(p);
-        if !q.is_finite() {
-            self.dropped += 1;
-            return false;
-        }
-        self.positions.push(q);
-        if let Some(v) = &mut self.intensity {
-            v.push(intensity);
-        }
-        if let Some(v) = &mut self.colors {
-            v.push(color);
-        }
-        true
-    }
-
-    /// Adds a point with a colour of undecided 8- or 16-bit scale.
-    #[inline]
-    pub(crate) fn push_wide(&mut self, p: DVec3, intensity: f32, color: [u16; 3]) {
-        if self.push(p, intensity, [0; 3]) {
-            if let Some(v) = &mut self.wide_colors {
-                self.wide_max = self.wide_max.max(color[0]).max(color[1]).max(color[2]);
+    pub(crate) fn push(&mut self, p: DVec3, intensity: f32, color: [u8; 3]) {
+        if let Some(c) = self.position(p) {
+            if let Some(v) = &mut c.intensity {
+                v.push(intensity);
+            }
+            if let Some(v) = &mut c.colors {
                 v.push(color);
             }
         }
     }
 
-    /// The result, or `EmptyCloud` when no point was kept.
+    /// Adds a point with a colour of undecided 8- or 16-bit scale.
+    #[inline]
+    pub(crate) fn push_wide(&mut self, p: DVec3, intensity: f32, color: [u16; 3]) {
+        if let Some(c) = self.position(p) {
+            if let Some(v) = &mut c.intensity {
+                v.push(intensity);
+            }
+            if let Some(v) = &mut c.wide_colors {
+                c.wide_max = c.wide_max.max(color[0]).max(color[1]).max(color[2]);
+                v.push(color);
+            }
+        }
+    }
+
+    /// Counts, transforms and stores a position; the cloud's attribute vectors when it
+    /// was kept in a cloud, `None` when it was dropped as non-finite or streamed.
+    #[inline]
+    fn position(&mut self, p: DVec3) -> Option<&mut CloudStore> {
+        self.read += 1;
+        let q = self.tf.apply(p);
+        if !q.is_finite() {
+            self.dropped += 1;
+            return None;
+        }
+        match &mut self.store {
+            Store::Cloud(c) => {
+                c.positions.push(q);
+                Some(c)
+            }
+            Store::Stream { chunk, consumer } => {
+                chunk.push(q);
+                if chunk.len() == STREAM_CHUNK {
+                    consumer(chunk);
+                    chunk.clear();
+                }
+                None
+            }
+        }
+    }
+
+    /// The result (an empty cloud when streamed), or `EmptyCloud` when no point was kept.
     pub(crate) fn finish(self, path: &Path) -> Result<ReadResult, Error> {
-        if self.positions.is_empty() {
+        if self.read == self.dropped {
             return Err(Error::EmptyCloud {
                 path: path.to_path_buf(),
                 read: self.read,
                 dropped: self.dropped,
             });
         }
-        let colors = match self.wide_colors {
-            Some(wide) => {
-                let sixteen = self.wide_max > 255;
-                Some(wide.into_iter().map(|c| c.map(|v| narrow(v, sixteen))).collect())
+        let cloud = match self.store {
+            Store::Cloud(c) => {
+                let colors = match c.wide_colors {
+                    Some(wide) => {
+                        let sixteen = c.wide_max > 255;
+                        Some(wide.into_iter().map(|v| v.map(|v| narrow(v, sixteen))).collect())
+                    }
+                    None => c.colors,
+                };
+                PointCloud { positions: c.positions, intensity: c.intensity, colors }
             }
-            None => self.colors,
+            Store::Stream { chunk, consumer } => {
+                if !chunk.is_empty() {
+                    consumer(&chunk);
+                }
+                PointCloud::default()
+            }
         };
-        Ok(ReadResult {
-            cloud: PointCloud { positions: self.positions, intensity: self.intensity, colors },
-            points_read: self.read,
-            points_dropped: self.dropped,
-        })
+        Ok(ReadResult { cloud, points_read: self.read, points_dropped: self.dropped })
     }
 }
 

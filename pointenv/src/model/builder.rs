@@ -16,7 +16,7 @@ use super::surface::{ColumnSurface, SurfaceIndex};
 use super::voxel::{self, Columns, VoxelGrid};
 use super::{features, normals, EnvironmentModel, PointClass, Region};
 use crate::error::{Error, Result};
-use crate::PointCloud;
+use crate::{PointCloud, PointSource};
 
 /// Builds an [`EnvironmentModel`] from a point cloud. Every field has a documented default
 /// suited to indoor scans of buildings in metres.
@@ -188,12 +188,65 @@ impl EnvironmentBuilder {
         // A cloud that is already a grid gets voxels around its points, not through them.
         let phase = lattice::phase(points, self.voxel_size);
         let grid = VoxelGrid::covering_aligned(lo, hi, self.voxel_size, phase)?;
-        let (q, keys, counts) = voxel::downsample(points, &grid);
+        let voxels = voxel::downsample(points, &grid);
         drop(finite);
+        clock.lap(&mut stats, "voxel");
+        self.build_from_voxels(grid, voxels, stats, clock, progress)
+    }
+
+    /// Build the model from points read through `source` in chunks, never holding them
+    /// whole: one pass finds the extent (stage `bounds`), a second sums each occupied
+    /// voxel (stage `voxel`, summing on a second thread while the source reads), so memory
+    /// follows Q rather than the input. The model is the one [`EnvironmentBuilder::build`]
+    /// makes of the same points in the same order, bit for bit.
+    ///
+    /// Non-finite points are dropped and counted in [`BuildStats::dropped_points`].
+    /// Errors: the source's own, [`Error::SourceChanged`] when its passes differ, and
+    /// those of [`EnvironmentBuilder::build_with_progress`].
+    pub fn build_streamed(
+        &self,
+        source: &mut dyn PointSource,
+        progress: &mut dyn FnMut(&'static str),
+    ) -> Result<EnvironmentModel> {
+        self.validate()?;
+        let mut stats = BuildStats::default();
+        let mut clock = Clock::start();
+
+        progress("bounds");
+        let mut extent = Extent::new();
+        source.for_each_chunk(&mut |chunk| extent.add(chunk))?;
+        stats.input_points = (extent.finite + extent.dropped) as usize;
+        stats.dropped_points = extent.dropped as usize;
+        if extent.finite < MIN_POINTS as u64 {
+            return Err(Error::TooFewPoints { points: extent.finite as usize, needed: MIN_POINTS });
+        }
+        let phase = extent.sample.phase(self.voxel_size);
+        let grid = VoxelGrid::covering_aligned(extent.lo, extent.hi, self.voxel_size, phase)?;
+        clock.lap(&mut stats, "bounds");
+
+        progress("voxel");
+        let sums = sum_voxels(source, &grid, &extent)?;
+        let summed = sums.points();
+        if summed != extent.finite {
+            return Err(Error::SourceChanged { first: extent.finite, second: summed });
+        }
+        let voxels = sums.finish();
+        clock.lap(&mut stats, "voxel");
+        self.build_from_voxels(grid, voxels, stats, clock, progress)
+    }
+
+    /// The stages after voxelizing.
+    fn build_from_voxels(
+        &self,
+        grid: VoxelGrid,
+        (q, keys, counts): (Vec<DVec3>, Vec<u64>, Vec<u32>),
+        mut stats: BuildStats,
+        mut clock: Clock,
+        progress: &mut dyn FnMut(&'static str),
+    ) -> Result<EnvironmentModel> {
         let columns = Columns::from_sorted_keys(&keys);
         drop(keys);
         stats.q_points = q.len();
-        clock.lap(&mut stats, "voxel");
 
         progress("normals");
         let r = self.normal_radius;
@@ -467,6 +520,78 @@ fn make_region(
         bounds: (lo, hi),
         columns,
     }
+}
+
+/// What the first pass over a streamed source learns: the finite points' extent, count and
+/// lattice sample, and how many were not finite.
+struct Extent {
+    lo: DVec3,
+    hi: DVec3,
+    finite: u64,
+    dropped: u64,
+    sample: lattice::PhaseSample,
+}
+
+impl Extent {
+    fn new() -> Self {
+        Self {
+            lo: DVec3::splat(f64::INFINITY),
+            hi: DVec3::splat(f64::NEG_INFINITY),
+            finite: 0,
+            dropped: 0,
+            sample: lattice::PhaseSample::new(),
+        }
+    }
+
+    fn add(&mut self, chunk: &[DVec3]) {
+        for &p in chunk {
+            if p.is_finite() {
+                self.lo = self.lo.min(p);
+                self.hi = self.hi.max(p);
+                self.finite += 1;
+                self.sample.offer(p);
+            } else {
+                self.dropped += 1;
+            }
+        }
+    }
+}
+
+/// The second pass: the source reads on this thread while another sums the voxels, chunk
+/// by chunk in order. Only finite points inside the first pass's extent are summed (a
+/// point outside it means the source changed, which the count then shows).
+fn sum_voxels(
+    source: &mut dyn PointSource,
+    grid: &VoxelGrid,
+    extent: &Extent,
+) -> Result<voxel::VoxelSums> {
+    // Chunks in flight: enough to keep both threads busy, few enough to stay small.
+    const IN_FLIGHT: usize = 4;
+    let (full_tx, full_rx) = std::sync::mpsc::sync_channel::<Vec<DVec3>>(IN_FLIGHT);
+    let (empty_tx, empty_rx) = std::sync::mpsc::channel::<Vec<DVec3>>();
+    std::thread::scope(|scope| {
+        let summer = scope.spawn(move || {
+            let mut sums = voxel::VoxelSums::default();
+            for chunk in full_rx {
+                sums.add(&chunk, grid);
+                // The reader may have stopped (an error); its buffers are then not needed.
+                let _ = empty_tx.send(chunk);
+            }
+            sums
+        });
+        let (lo, hi) = (extent.lo, extent.hi);
+        let read = source.for_each_chunk(&mut |chunk| {
+            let mut buf = empty_rx.try_recv().unwrap_or_default();
+            buf.clear();
+            buf.extend(chunk.iter().filter(|p| p.cmpge(lo).all() && p.cmple(hi).all()));
+            // The summer ends only when this sender is dropped.
+            let _ = full_tx.send(buf);
+        });
+        drop(full_tx);
+        // A panic of the summer is a bug: it goes on as the panic it was.
+        let sums = summer.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+        read.map(|()| sums)
+    })
 }
 
 fn bounds(points: &[DVec3]) -> (DVec3, DVec3) {

@@ -12,8 +12,8 @@
 
 use glam::DVec3;
 
-/// Points sampled for the phase: enough that the resultant of a cloud with no lattice
-/// (uniform phases) is about 1/√n ≈ 0.003, far below [`LATTICE_RESULTANT`].
+/// Most points sampled for the phase: enough that the resultant of a cloud with no
+/// lattice (uniform phases) is about 1/√n ≤ 0.005, far below [`LATTICE_RESULTANT`].
 const SAMPLES: usize = 100_000;
 
 /// Least length of the mean phase vector (1 when every point has the same phase) for an
@@ -23,29 +23,80 @@ const SAMPLES: usize = 100_000;
 /// origin and takes grid exports.
 const LATTICE_RESULTANT: f64 = 0.95;
 
-/// Per axis, the phase `φ ∈ [0, 1)` (in voxels) shared by the coordinates of `points`
-/// modulo `size`, or `None` where they share none. `points` must be finite.
-pub(crate) fn phase(points: &[DVec3], size: f64) -> [Option<f64>; 3] {
-    if points.is_empty() {
-        return [None; 3];
+/// The points the phase is measured on: every `stride`-th point from the first, `stride`
+/// the least power of two that leaves at most [`SAMPLES`]. Gathered in one pass without
+/// knowing the count (a streamed cloud): when the sample outgrows [`SAMPLES`] every other
+/// point is let go and the stride doubles, which leaves exactly what a cloud in memory
+/// samples, so both give one grid.
+#[derive(Debug, Clone)]
+pub(crate) struct PhaseSample {
+    points: Vec<DVec3>,
+    stride: u64,
+    seen: u64,
+}
+
+impl PhaseSample {
+    pub(crate) fn new() -> Self {
+        Self { points: Vec::new(), stride: 1, seen: 0 }
     }
-    let stride = points.len().div_ceil(SAMPLES);
-    let mut sum = [(0.0f64, 0.0f64); 3];
-    let mut n = 0usize;
-    for p in points.iter().step_by(stride) {
-        for (axis, s) in sum.iter_mut().enumerate() {
-            let turns = (p[axis] / size).rem_euclid(1.0);
-            let (sin, cos) = (turns * std::f64::consts::TAU).sin_cos();
-            s.0 += cos;
-            s.1 += sin;
+
+    /// Offers the next point of the cloud.
+    #[inline]
+    pub(crate) fn offer(&mut self, p: DVec3) {
+        if self.seen % self.stride == 0 {
+            self.points.push(p);
+            if self.points.len() > SAMPLES {
+                let mut k = 0;
+                self.points.retain(|_| {
+                    k += 1;
+                    k % 2 == 1
+                });
+                self.stride *= 2;
+            }
         }
-        n += 1;
+        self.seen += 1;
     }
-    sum.map(|(c, s)| {
-        let (c, s) = (c / n as f64, s / n as f64);
-        ((c * c + s * s).sqrt() >= LATTICE_RESULTANT)
-            .then(|| (s.atan2(c) / std::f64::consts::TAU).rem_euclid(1.0))
-    })
+
+    /// The sample of a cloud in memory, the same as offering every point in turn.
+    pub(crate) fn of(points: &[DVec3]) -> Self {
+        let mut stride = 1u64;
+        while (points.len() as u64).div_ceil(stride) > SAMPLES as u64 {
+            stride *= 2;
+        }
+        Self {
+            points: points.iter().step_by(stride as usize).copied().collect(),
+            stride,
+            seen: points.len() as u64,
+        }
+    }
+
+    /// Per axis, the phase `φ ∈ [0, 1)` (in voxels) shared by the sampled coordinates
+    /// modulo `size`, or `None` where they share none. The points must be finite.
+    pub(crate) fn phase(&self, size: f64) -> [Option<f64>; 3] {
+        if self.points.is_empty() {
+            return [None; 3];
+        }
+        let mut sum = [(0.0f64, 0.0f64); 3];
+        for p in &self.points {
+            for (axis, s) in sum.iter_mut().enumerate() {
+                let turns = (p[axis] / size).rem_euclid(1.0);
+                let (sin, cos) = (turns * std::f64::consts::TAU).sin_cos();
+                s.0 += cos;
+                s.1 += sin;
+            }
+        }
+        let n = self.points.len() as f64;
+        sum.map(|(c, s)| {
+            let (c, s) = (c / n, s / n);
+            ((c * c + s * s).sqrt() >= LATTICE_RESULTANT)
+                .then(|| (s.atan2(c) / std::f64::consts::TAU).rem_euclid(1.0))
+        })
+    }
+}
+
+/// The lattice phase of a cloud in memory (see [`PhaseSample::phase`]).
+pub(crate) fn phase(points: &[DVec3], size: f64) -> [Option<f64>; 3] {
+    PhaseSample::of(points).phase(size)
 }
 
 #[cfg(test)]
@@ -67,5 +118,19 @@ mod tests {
             .collect();
         assert_eq!(phase(&raw, size), [None; 3]);
         assert_eq!(phase(&[], size), [None; 3]);
+    }
+
+    #[test]
+    fn a_streamed_sample_is_the_sample_in_memory() {
+        for n in [0usize, 1, 7, SAMPLES, SAMPLES + 1, 2 * SAMPLES + 3, 5 * SAMPLES - 1] {
+            let pts: Vec<DVec3> = (0..n).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
+            let mut streamed = PhaseSample::new();
+            pts.iter().for_each(|p| streamed.offer(*p));
+            let whole = PhaseSample::of(&pts);
+            assert_eq!(streamed.points, whole.points, "n = {n}");
+            assert_eq!(streamed.stride, whole.stride, "n = {n}");
+            let k = whole.points.len();
+            assert!(k <= SAMPLES && (k == n || k > SAMPLES / 2), "n = {n}: {k} sampled");
+        }
     }
 }

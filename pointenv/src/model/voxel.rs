@@ -164,6 +164,61 @@ pub(crate) fn downsample(points: &[DVec3], grid: &VoxelGrid) -> (Vec<DVec3>, Vec
     (q, keys, counts)
 }
 
+/// Voxel sums gathered point by point, for a cloud that is never held whole: what
+/// [`downsample`] makes of the same points in the same order, exactly (each voxel's sum
+/// is taken in input order from zero, as there). Memory follows the occupied voxels, not
+/// the points.
+#[derive(Debug, Default)]
+pub(crate) struct VoxelSums {
+    /// Voxel key → its slot.
+    slot_of: FxHashMap<u64, u32>,
+    /// Per slot, in first-seen order: key, sum and count.
+    slots: Vec<(u64, DVec3, u32)>,
+    /// The last point's key and slot: a scan's consecutive points mostly share a voxel,
+    /// and then the hash look-up is skipped.
+    last: Option<(u64, u32)>,
+}
+
+impl VoxelSums {
+    /// Adds `points` (finite, inside `grid`).
+    pub fn add(&mut self, points: &[DVec3], grid: &VoxelGrid) {
+        for p in points {
+            let key = grid.key(*p);
+            let slot = match self.last {
+                Some((k, s)) if k == key => s,
+                _ => {
+                    let next = self.slots.len() as u32;
+                    let s = *self.slot_of.entry(key).or_insert(next);
+                    if s == next {
+                        self.slots.push((key, DVec3::ZERO, 0));
+                    }
+                    self.last = Some((key, s));
+                    s
+                }
+            };
+            let v = &mut self.slots[slot as usize];
+            v.1 += *p;
+            v.2 += 1;
+        }
+    }
+
+    /// Points added so far.
+    pub fn points(&self) -> u64 {
+        self.slots.iter().map(|s| u64::from(s.2)).sum()
+    }
+
+    /// One centroid per voxel in key order, with keys and counts, as [`downsample`].
+    pub fn finish(self) -> (Vec<DVec3>, Vec<u64>, Vec<u32>) {
+        drop(self.slot_of);
+        let mut slots = self.slots;
+        slots.par_sort_unstable_by_key(|s| s.0);
+        let q = slots.par_iter().map(|s| s.1 / f64::from(s.2)).collect();
+        let keys = slots.par_iter().map(|s| s.0).collect();
+        let counts = slots.par_iter().map(|s| s.2).collect();
+        (q, keys, counts)
+    }
+}
+
 /// `(voxel key, point index)` pairs sorted by key.
 ///
 /// When the cloud's voxel extent and point count fit in 64 bits together (any building-sized
@@ -181,7 +236,8 @@ fn sorted_by_voxel(points: &[DVec3], grid: &VoxelGrid) -> Vec<(u64, u32)> {
     if voxel_bits + index_bits > 64 {
         let mut keyed: Vec<(u64, u32)> =
             points.par_iter().enumerate().map(|(i, p)| (grid.key(*p), i as u32)).collect();
-        keyed.par_sort_unstable_by_key(|&(k, _)| k);
+        // By key, then index: each voxel's points summed in input order, as everywhere.
+        keyed.par_sort_unstable();
         return keyed;
     }
     let dense = |p: &DVec3| {
@@ -369,6 +425,31 @@ mod tests {
             let r = (*p - grid.origin) / size;
             assert!((r - r.floor() - DVec3::splat(0.5)).abs().max_element() < 1e-6);
         }
+    }
+
+    #[test]
+    fn summed_point_by_point_is_downsampled_whole() {
+        // A noisy cloud in an order that revisits voxels, in uneven chunks.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let pts: Vec<DVec3> = (0..20_000)
+            .map(|i| {
+                let t = f64::from(i % 700) * 0.013;
+                DVec3::new(t + 0.01 * next(), 0.4 * next(), 0.002 * next() + (i % 3) as f64)
+            })
+            .collect();
+        let grid = VoxelGrid::covering(DVec3::splat(-0.1), DVec3::splat(10.0), 0.05).unwrap();
+        let mut sums = VoxelSums::default();
+        for chunk in pts.chunks(999) {
+            sums.add(chunk, &grid);
+        }
+        assert_eq!(sums.points(), pts.len() as u64);
+        assert_eq!(sums.finish(), downsample(&pts, &grid), "bit for bit");
     }
 
     #[test]
