@@ -50,8 +50,9 @@ fn check_file(cloud: &PointCloud, name: &str, builder: &EnvironmentBuilder) -> E
 fn the_office_streamed_from_every_format_is_the_office_in_memory() {
     let (cloud, _) = synth::office(300_000, 4).expect("office");
     let builder = EnvironmentBuilder::default();
-    for name in ["office.ply", "office.pcd", "office.las", "office.xyz", "office.e57"] {
-        let m = check_file(&cloud, name, &builder);
+    let formats = ["ply", "pcd", "las", "laz", "xyz", "e57"];
+    for name in formats.map(|f| format!("office.{f}")) {
+        let m = check_file(&cloud, &name, &builder);
         assert!(m.regions().len() > 5, "{name}: the floors are found");
     }
 }

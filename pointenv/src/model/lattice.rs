@@ -32,26 +32,32 @@ const LATTICE_RESULTANT: f64 = 0.95;
 pub(crate) struct PhaseSample {
     points: Vec<DVec3>,
     stride: u64,
+    /// Points offered so far, and the index of the next to sample (a comparison per
+    /// point, not a division).
     seen: u64,
+    next: u64,
 }
 
 impl PhaseSample {
     pub(crate) fn new() -> Self {
-        Self { points: Vec::new(), stride: 1, seen: 0 }
+        Self { points: Vec::new(), stride: 1, seen: 0, next: 0 }
     }
 
     /// Offers the next point of the cloud.
     #[inline]
     pub(crate) fn offer(&mut self, p: DVec3) {
-        if self.seen % self.stride == 0 {
+        if self.seen == self.next {
             self.points.push(p);
+            self.next += self.stride;
             if self.points.len() > SAMPLES {
+                // The points at even positions are the multiples of the doubled stride.
                 let mut k = 0;
                 self.points.retain(|_| {
                     k += 1;
                     k % 2 == 1
                 });
                 self.stride *= 2;
+                self.next = (self.seen / self.stride + 1) * self.stride;
             }
         }
         self.seen += 1;
@@ -67,6 +73,7 @@ impl PhaseSample {
             points: points.iter().step_by(stride as usize).copied().collect(),
             stride,
             seen: points.len() as u64,
+            next: 0,
         }
     }
 

@@ -168,6 +168,11 @@ pub(crate) fn downsample(points: &[DVec3], grid: &VoxelGrid) -> (Vec<DVec3>, Vec
 /// [`downsample`] makes of the same points in the same order, exactly (each voxel's sum
 /// is taken in input order from zero, as there). Memory follows the occupied voxels, not
 /// the points.
+///
+/// A hash map of slots, measured against two alternatives on the 7 M and 200 M synthetic
+/// offices (2026-12-17): sorting buffers of 4 M points and merging them into key-sorted
+/// voxels was as fast at 7 M and 2.8× slower at 200 M (29.4 s against 10.3 s); a
+/// direct-mapped cache of recent keys in front of the map was 10–30 % slower at 7 M.
 #[derive(Debug, Default)]
 pub(crate) struct VoxelSums {
     /// Voxel key → its slot.
