@@ -298,9 +298,20 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
     /// Steps 2–4: the taut line through the discs, smoothed, resampled, each point with
     /// the route node it belongs to, on the surface.
     fn line(&self, start: DVec2, goal: DVec2, params: &TrajectoryParams) -> Vec<(usize, DVec3)> {
-        let mut portals = Vec::with_capacity(self.centres.len() + 1);
+        let end = self.centres.len() - 1;
+        // A start between lattice nodes is often inside the next node's disc too; the
+        // portal between the two (clamped to their centres) may then lie behind it, and the
+        // line would set off backwards (issue 15: from (0.5, 1.0) S^0's second point was
+        // behind the start). From inside a disc the line may run straight to that disc's
+        // far portal. (At the goal a portal beyond it bends nothing: the funnel only keeps
+        // the line on the portals' sides as seen from its last corner.)
+        let mut first = 0;
+        while first < end && self.passes_inside(start, first) {
+            first += 1;
+        }
+        let mut portals = Vec::with_capacity(end - first + 2);
         portals.push((start, start));
-        for k in 0..self.centres.len() - 1 {
+        for k in first..end {
             portals.push(self.risers[k].unwrap_or_else(|| {
                 funnel::portal(self.centres[k], self.rho[k], self.centres[k + 1], self.rho[k + 1])
             }));
@@ -316,11 +327,11 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
             resample(&taut, spacing)
         };
         let mut out: Vec<(usize, DVec3)> = Vec::with_capacity(line.len());
-        let mut k = 0usize;
-        let (last, end) = (line.len().saturating_sub(1), self.centres.len() - 1);
+        let mut k = first;
+        let last = line.len().saturating_sub(1);
         for (i, q) in line.into_iter().enumerate() {
             let (node_k, p) = if i == 0 {
-                (0, self.place(start, 0))
+                (first, self.place(start, first))
             } else if i == last {
                 (end, self.place(goal, end))
             } else {
@@ -401,6 +412,19 @@ impl<'a, W: WalkSurface + ObstacleQuery + ?Sized> Ctx<'a, W> {
     /// `q` within node k's region: its disc, or on a tread the strip across the flight.
     fn inside(&self, q: DVec2, k: usize) -> bool {
         self.clamped(q, k).distance(q) < 1e-9
+    }
+
+    /// True when `q`, in node `k`'s disc, is also in the plain disc of route node `k + 1`
+    /// on the same surface, with no riser between them: the line may leave node `k` out.
+    fn passes_inside(&self, q: DVec2, k: usize) -> bool {
+        self.risers[k].is_none()
+            && self.across[k].is_none()
+            && self.across[k + 1].is_none()
+            && self.inside(q, k + 1)
+            && match (self.surface(q, k), self.surface(q, k + 1)) {
+                (Some(a), Some(b)) => (a - b).abs() < 1e-6,
+                _ => false,
+            }
     }
 
     /// `q` moved into node k's region (just inside, so that rounding cannot put it on the

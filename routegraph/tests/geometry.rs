@@ -350,3 +350,69 @@ fn the_trajectory_keeps_off_a_ramps_open_side_where_the_route_does() {
         }
     }
 }
+
+/// An open walled room `size` metres square.
+fn open_room(size: f64) -> BoxWorld {
+    let mut w =
+        BoxWorld { floors: vec![Floor::flat((0.0, 0.0), (size, size), 0.0)], blocks: vec![] };
+    w.walls_around((0.0, 0.0), (size, size), 0.0, 0.2, 2.5);
+    w.blocks.push(common::Block::new((size, -0.2, 0.0), (size + 0.2, size + 0.2, 2.5)));
+    w
+}
+
+/// The angle (degrees) between `a` and `b`.
+fn angle_deg(a: DVec2, b: DVec2) -> f64 {
+    a.angle_to(b).abs().to_degrees()
+}
+
+mod forwards {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The walker's largest turn per step (`gait::WalkOptions::max_turn`'s default, 40°):
+    /// S^0's first segment must not ask for more to set off along the way.
+    const TURN_DEG: f64 = 40.0;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// From any start between lattice nodes to any goal on an open floor, S^0 sets off
+        /// towards the goal, not back to a node behind the start (issue 15's bug: from
+        /// (0.5, 1.0) the second point was behind the start), and is about the straight
+        /// line's length.
+        #[test]
+        fn s0_from_any_start_on_an_open_floor_goes_forwards(
+            sx in 0.45f64..5.55, sy in 0.45f64..5.55,
+            gx in 0.45f64..5.55, gy in 0.45f64..5.55,
+            wheelchair in any::<bool>(),
+        ) {
+            let (s, t) = (DVec2::new(sx, sy), DVec2::new(gx, gy));
+            prop_assume!(s.distance(t) > 1.5);
+            let w = open_room(6.0);
+            let g = graph(&w);
+            let profile = if wheelchair { Profile::wheelchair() } else { Profile::adult() };
+            let p = plan(&w, &g, s.extend(0.0), t.extend(0.0), &profile).expect("route");
+            let pts: Vec<DVec2> = p.trajectory.points.iter().map(|q| q.truncate()).collect();
+            prop_assert!(pts.len() >= 2);
+            // Over the first and last 0.3 m (about a step: a few centimetres' hook onto an
+            // end nearer a wall than the margin is the margin's, not a wrong way).
+            let ahead = |along: &[DVec2], from: DVec2| {
+                along.iter().find(|q| q.distance(from) >= 0.3).map_or(DVec2::ZERO, |&q| q - from)
+            };
+            let first = ahead(&pts, pts[0]);
+            let off = angle_deg(first, t - s);
+            prop_assert!(off <= TURN_DEG, "S^0 sets off {off:.0}° off the way from {s} to {t}: {:?}", &pts[..pts.len().min(4)]);
+            let reversed: Vec<DVec2> = pts.iter().rev().copied().collect();
+            let last = -ahead(&reversed, reversed[0]);
+            let off = angle_deg(last, t - s);
+            prop_assert!(off <= TURN_DEG, "S^0 arrives {off:.0}° off the way from {s} to {t}: {:?}", &pts[pts.len().saturating_sub(4)..]);
+            // About the straight line: S^0 bends only to keep its margin off the walls
+            // where an end is near one (at most 0.15 m out and back).
+            // Away from the walls it is the straight line.
+            let len = p.trajectory.length_m();
+            let off_walls = |q: DVec2| q.min_element().min(6.0 - q.max_element()) >= 0.9;
+            let slack = if off_walls(s) && off_walls(t) { 0.02 } else { 0.15 };
+            prop_assert!(len <= s.distance(t) * 1.02 + slack, "S^0 {len} m for {} m", s.distance(t));
+        }
+    }
+}
