@@ -14,6 +14,8 @@
 pub use accessibility;
 pub use dhm;
 pub use gait;
+/// The glam of every crate's API.
+pub use glam;
 pub use pointenv;
 pub use routegraph;
 

@@ -51,6 +51,9 @@ pub use criteria::{default_criteria, whole_building_criteria, Criterion};
 pub use error::{Error, Result};
 pub use evaluation::{evaluate, Evaluation, Evaluator, Outcome};
 pub use finding::{Bound, Finding, Severity};
+/// The glam whose `f64` types (`DVec3`, `DVec2`, ...) this crate's API takes and returns,
+/// so that a user need not match its version by hand.
+pub use glam;
 pub use many::{evaluate_many, Blocking, BuildingTable, Pair, Row};
 pub use profile::{Profile, ProfileKind, StairPattern};
 pub use report::text_summary;

@@ -18,6 +18,9 @@ pub use bvh::{BvhOptions, BvhUnits, Motion};
 pub use capacity::{AgeGroup, StepCapacity};
 pub use error::{Error, Result};
 pub use fk::WorldTransforms;
+/// The glam whose `f64` types (`DVec3`, `DVec2`, ...) this crate's API takes and returns,
+/// so that a user need not match its version by hand.
+pub use glam;
 pub use ik::{
     Anchor, CcdIk, IkGoal, IkOutcome, IkSolution, IkSolver, TwoLinkLegIk, TwoLinkOutcome,
     HIP_SYMMETRY_COUPLING,

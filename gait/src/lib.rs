@@ -25,6 +25,9 @@ pub use curves::SwingPath;
 pub use database::{KeyframeDatabase, Subject};
 pub use error::{Error, Result};
 pub use foothold::{Foothold, FootholdHit, FootholdProbe, MostPoints};
+/// The glam whose `f64` types (`DVec3`, `DVec2`, ...) this crate's API takes and returns,
+/// so that a user need not match its version by hand.
+pub use glam;
 pub use keyframes::KeyframeTrack;
 pub use posture::TargetPosture;
 pub use profile::{GaitProfile, FRAMES_PER_STEP};

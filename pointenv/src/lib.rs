@@ -18,6 +18,9 @@ pub mod synth;
 
 pub use cloud::{PointCloud, PointSource};
 pub use error::{Error, Result};
+/// The glam whose `f64` types (`DVec3`, `DVec2`, ...) this crate's API takes and returns,
+/// so that a user need not match its version by hand.
+pub use glam;
 pub use model::{EnvironmentBuilder, EnvironmentModel, PointClass, Ramp, Region, Segment, Stair};
 pub use query::{
     Cylinder, ObstacleQuery, RegionHit, RegionId, ScanQuality, Support, SurfaceColumn,

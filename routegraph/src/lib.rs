@@ -67,6 +67,9 @@ use serde::{Deserialize, Serialize};
 pub use build::GraphParams;
 pub use cost::{Profile, RouteCost, ShortestLength};
 pub use error::{ComponentInfo, Endpoint, Error, Result};
+/// The glam whose `f64` types (`DVec3`, `DVec2`, ...) this crate's API takes and returns,
+/// so that a user need not match its version by hand.
+pub use glam;
 pub use graph::{Edge, EdgeId, EdgeKind, GraphStats, Node, NodeId, RouteGraph, StairInfo};
 pub use search::{Route, SearchOptions};
 pub use summary::RouteSummary;

@@ -5,6 +5,10 @@
 //! (and counting) non-finite points. [`write_cloud`] writes PLY, PCD, LAS/LAZ, E57 or
 //! text.
 //!
+//! Each binary format is a cargo feature of pointenv (`ply`, `pcd`, `las`, `e57`; all on
+//! by default as `formats`); text needs none. A format left out of the build reads and
+//! writes as an [`Error::Unsupported`] naming its feature.
+//!
 //! Untrusted input is safe to read: a truncated, garbage or lying file gives a typed
 //! [`Error`] naming the file and what is wrong, never a panic or a hang, and every header
 //! count is checked against the file's size before anything is allocated or read (the
@@ -55,15 +59,23 @@ use glam::DVec3;
 
 use crate::{Error, PointCloud, Result};
 
+#[cfg(feature = "e57")]
 mod e57;
+#[cfg(feature = "las")]
 mod las;
+// Helpers the format readers share: some go unused in a build that leaves formats out.
+#[cfg_attr(not(feature = "formats"), allow(dead_code))]
 mod limits;
 mod options;
+#[cfg(feature = "pcd")]
 mod pcd;
+#[cfg(feature = "ply")]
 mod ply;
+#[cfg(feature = "ply")]
 mod ply_body;
 mod ply_write;
 mod text;
+#[cfg_attr(not(feature = "formats"), allow(dead_code))]
 mod transform;
 
 pub use options::{
@@ -262,9 +274,21 @@ impl crate::PointSource for CloudFile<'_> {
 fn read_file(file: File, format: Format, ctx: &mut Ctx<'_>) -> Result<ReadResult> {
     let src = BufReader::with_capacity(1 << 16, file);
     match format {
+        #[cfg(feature = "las")]
         Format::Las | Format::Laz => las::read(src, ctx),
         _ => read_seekable(src, format, ctx),
     }
+}
+
+/// The error for a format whose reader or writer this build left out (its cargo feature
+/// is off).
+#[cfg_attr(feature = "formats", allow(dead_code))]
+fn left_out(path: &Path, format: Format, feature: &str) -> Error {
+    limits::unsupported(
+        path,
+        format.name(),
+        format!("this build (pointenv was built without its `{feature}` feature)"),
+    )
 }
 
 /// Reads a point cloud from bytes in memory, as [`read_cloud`] reads a file (errors name
@@ -284,6 +308,7 @@ pub fn read_cloud_from_bytes(
     let mut ctx =
         Ctx { path: &path, len: bytes.len() as u64, opts, progress: &mut progress, stream: None };
     match format {
+        #[cfg(feature = "las")]
         Format::Las | Format::Laz => las::read(Cursor::new(bytes.to_vec()), &mut ctx),
         _ => read_seekable(Cursor::new(bytes), format, &mut ctx),
     }
@@ -293,6 +318,7 @@ pub fn read_cloud_from_bytes(
 /// element reader instead of the hand-written fast readers. For cross-checking the two
 /// in tests and fuzzing; not a stable API.
 #[doc(hidden)]
+#[cfg(feature = "ply")]
 pub fn read_ply_generic_from_bytes(bytes: &[u8], opts: &ReadOptions) -> Result<ReadResult> {
     let path = PathBuf::from(MEMORY);
     let mut progress = |_, _| {};
@@ -306,15 +332,27 @@ where
     R: std::io::BufRead + std::io::Seek,
 {
     match format {
+        #[cfg(feature = "ply")]
         Format::Ply => ply::read(src, ctx, false),
+        #[cfg(not(feature = "ply"))]
+        Format::Ply => Err(left_out(ctx.path, format, "ply")),
+        #[cfg(feature = "pcd")]
         Format::Pcd => pcd::read(src, ctx),
+        #[cfg(not(feature = "pcd"))]
+        Format::Pcd => Err(left_out(ctx.path, format, "pcd")),
+        #[cfg(feature = "e57")]
         Format::E57 => e57::read(src, ctx),
+        #[cfg(not(feature = "e57"))]
+        Format::E57 => Err(left_out(ctx.path, format, "e57")),
         Format::Xyz | Format::Csv => text::read(src, ctx),
+        #[cfg(feature = "las")]
         Format::Las | Format::Laz => Err(limits::unsupported(
             ctx.path,
             format.name(),
             "internal: LAS is read through its own entry",
         )),
+        #[cfg(not(feature = "las"))]
+        Format::Las | Format::Laz => Err(left_out(ctx.path, format, "las")),
     }
 }
 
@@ -410,7 +448,10 @@ pub fn write_cloud(path: &Path, cloud: &PointCloud, opts: &WriteOptions<'_>) -> 
         }
         Format::Pcd => {
             check_names(path, format, opts.extra_fields)?;
-            pcd::write(path, cloud, opts, f32_coords)
+            #[cfg(feature = "pcd")]
+            return pcd::write(path, cloud, opts, f32_coords);
+            #[cfg(not(feature = "pcd"))]
+            return Err(left_out(path, format, "pcd"));
         }
         Format::Las | Format::Laz | Format::E57 => {
             if let Some(f) = opts.extra_fields.first() {
@@ -418,10 +459,15 @@ pub fn write_cloud(path: &Path, cloud: &PointCloud, opts: &WriteOptions<'_>) -> 
                 return Err(limits::unsupported(path, format.name(), what));
             }
             if format == Format::E57 {
-                e57::write(path, cloud, opts.origin)
-            } else {
-                las::write(path, cloud, opts.origin, format == Format::Laz)
+                #[cfg(feature = "e57")]
+                return e57::write(path, cloud, opts.origin);
+                #[cfg(not(feature = "e57"))]
+                return Err(left_out(path, format, "e57"));
             }
+            #[cfg(feature = "las")]
+            return las::write(path, cloud, opts.origin, format == Format::Laz);
+            #[cfg(not(feature = "las"))]
+            return Err(left_out(path, format, "las"));
         }
     }
 }
