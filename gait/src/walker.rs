@@ -75,7 +75,9 @@ pub struct WalkOptions {
     /// The profile's largest step height: C_F reaches this far above and below the stance
     /// surface, m.
     pub max_step_height: f64,
-    /// The foothold rule's fewest points inside C_F.
+    /// The foothold rule's fewest points inside C_F (default 3): a region with fewer
+    /// there (`pointenv::RegionHit::count`) is no foothold, so an environment that is not
+    /// a scan must count its surface samples, not report one hit per region.
     pub min_foothold_points: usize,
     /// Step lengths to try, as fractions of the keyframes' stride, longest first: when no
     /// foothold is found (or it cannot be reached) the next, shorter one is tried.

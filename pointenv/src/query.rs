@@ -74,9 +74,22 @@ pub struct SurfaceSample {
 }
 
 /// Walk surfaces W: where a foot can stand.
+///
+/// What callers rely on: lengths and heights in metres, Z up; region ids dense in
+/// `0..region_count()` and the same in every answer; answers that depend only on the
+/// arguments (the route graph asks from several threads, so `routegraph::RouteGraph::build`
+/// also needs the implementor to be `Sync`). An implementor that is not a scan (a mesh, a
+/// BIM model) answers as if its surfaces were sampled at the model's resolution: see
+/// [`WalkSurface::regions_in_cylinder`].
 pub trait WalkSurface {
     /// Regions with points inside `cyl`, most points first (ties by region id), each with
     /// the centroid of its points inside. Empty when none (or `cyl` is not finite).
+    ///
+    /// `count` is a number of surface samples, and callers judge by it: the walker takes
+    /// a region as a foothold only where it has at least `gait::WalkOptions::
+    /// min_foothold_points` samples inside the foot's cylinder (default 3, so that one
+    /// stray point is no floor). A surface that is not a scan should count its samples
+    /// on a lattice of about the model's voxel (5 cm), not report 1.
     fn regions_in_cylinder(&self, cyl: &Cylinder) -> Vec<RegionHit>;
 
     /// The surface under `xy` whose height is nearest to `near_z`, within `max_dz`.

@@ -196,7 +196,8 @@ enum Sampled {
 
 impl RouteGraph {
     /// Builds G_N over the walk surfaces and obstacles of `env` (see the [module
-    /// docs](crate::build) for the steps).
+    /// docs](crate::build) for the steps). `env` must be `Sync`: the nodes are sampled and
+    /// their clearances measured on rayon's threads.
     ///
     /// # Errors
     ///
