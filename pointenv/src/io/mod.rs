@@ -147,16 +147,7 @@ pub fn read_cloud_with_progress(
     opts: &ReadOptions,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<ReadResult> {
-    let format = match opts.format {
-        Some(f) => f,
-        None => Format::from_path(path)
-            .ok_or_else(|| Error::UnknownFormat { path: path.to_path_buf() })?,
-    };
-    let io = |e| Error::Io { path: path.to_path_buf(), source: e };
-    let file = File::open(path).map_err(io)?;
-    let len = file.metadata().map_err(io)?.len();
-    let mut ctx = Ctx { path, len, opts, progress, stream: None };
-    read_file(file, format, &mut ctx)
+    read_file(path, opts, progress, None)
 }
 
 /// Streams a point cloud file: hands its points, in the project's frame and in file order,
@@ -198,16 +189,7 @@ pub fn stream_cloud(
     progress: &mut dyn FnMut(u64, u64),
     consumer: &mut dyn FnMut(&[DVec3]),
 ) -> Result<ReadResult> {
-    let format = match opts.format {
-        Some(f) => f,
-        None => Format::from_path(path)
-            .ok_or_else(|| Error::UnknownFormat { path: path.to_path_buf() })?,
-    };
-    let io = |e| Error::Io { path: path.to_path_buf(), source: e };
-    let file = File::open(path).map_err(io)?;
-    let len = file.metadata().map_err(io)?.len();
-    let mut ctx = Ctx { path, len, opts, progress, stream: Some(consumer) };
-    read_file(file, format, &mut ctx)
+    read_file(path, opts, progress, Some(consumer))
 }
 
 /// A point cloud file as a [`PointSource`](crate::PointSource): each pass streams it from
@@ -271,7 +253,22 @@ impl crate::PointSource for CloudFile<'_> {
     }
 }
 
-fn read_file(file: File, format: Format, ctx: &mut Ctx<'_>) -> Result<ReadResult> {
+/// Opens `path` and reads it with its format's reader, into a cloud or into `stream`.
+fn read_file<'a>(
+    path: &'a Path,
+    opts: &'a ReadOptions,
+    progress: &'a mut dyn FnMut(u64, u64),
+    stream: Option<transform::Consumer<'a>>,
+) -> Result<ReadResult> {
+    let format = match opts.format {
+        Some(f) => f,
+        None => Format::from_path(path)
+            .ok_or_else(|| Error::UnknownFormat { path: path.to_path_buf() })?,
+    };
+    let io = |e| Error::Io { path: path.to_path_buf(), source: e };
+    let file = File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    let ctx = &mut Ctx { path, len, opts, progress, stream };
     let src = BufReader::with_capacity(1 << 16, file);
     match format {
         #[cfg(feature = "las")]
