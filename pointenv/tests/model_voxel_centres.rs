@@ -85,4 +85,9 @@ fn voxel_centres_model_as_the_raw_scan() {
     let coarse_model = model(&coarse);
     assert_eq!(coarse_model.q().len(), coarse.len(), "one point of Q per voxel centre");
     same_model(&raw_model, &coarse_model, &truth, 0.025 + 1e-6, 0.05 + 1e-6);
+    // The ramps, terraced by the grid into one-voxel steps, are no stairs: the only stair
+    // is the real one.
+    let risers = truth.stair.treads.len() + 1;
+    let stairs: Vec<usize> = coarse_model.stairs().iter().map(Stair::risers).collect();
+    assert_eq!(stairs, [risers], "stairs of the 5 cm centres: {:?}", coarse_model.stairs());
 }

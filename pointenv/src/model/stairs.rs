@@ -210,6 +210,11 @@ fn risers(model: &EnvironmentModel, contacts: &Contacts) -> Vec<Riser> {
     let level = |r: RegionId| {
         model.regions.get(r as usize).is_some_and(|g| g.slope_deg < MAX_TREAD_TILT_DEG)
     };
+    // On a cloud whose heights lie on the voxel lattice, a ramp comes as terraces one
+    // voxel high (a 1:12 ramp as 5 cm voxel centres: 50 mm "risers" 0.6 m apart, taken
+    // for stairs, issue 13); a riser must span more than one lattice step there.
+    let min_riser =
+        if model.grid.z_lattice { MIN_RISER_M.max(1.5 * model.grid.size) } else { MIN_RISER_M };
     let mut out = Vec::new();
     for a in 0..model.regions.len() as RegionId {
         if !level(a) {
@@ -230,7 +235,7 @@ fn risers(model: &EnvironmentModel, contacts: &Contacts) -> Vec<Riser> {
             };
             let (Some(za), Some(zb)) = (height(a, false), height(b, true)) else { continue };
             let dz = (zb - za).abs();
-            if !(MIN_RISER_M..=MAX_RISER_M).contains(&dz) {
+            if !(min_riser..=MAX_RISER_M).contains(&dz) {
                 continue;
             }
             let (lower, upper, z_lower, z_upper, contact) = if za < zb {

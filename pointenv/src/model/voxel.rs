@@ -22,6 +22,9 @@ pub(crate) const AXIS_MAX: u64 = AXIS_MASK;
 pub(crate) struct VoxelGrid {
     pub origin: DVec3,
     pub size: f64,
+    /// The cloud's heights lie on a lattice of this pitch (voxel centres, a grid export):
+    /// a level change of one voxel is then the lattice's rounding as much as a step.
+    pub z_lattice: bool,
 }
 
 impl VoxelGrid {
@@ -60,7 +63,7 @@ impl VoxelGrid {
                          use a larger voxel or crop the cloud",
             });
         }
-        Ok(Self { origin, size })
+        Ok(Self { origin, size, z_lattice: phase[2].is_some() })
     }
 
     /// Integer voxel coordinates of a point inside the grid.
