@@ -1,12 +1,14 @@
 //! Environment model build (Q, normals, W, obstacles) on the synthetic office, raw and as
 //! 5 cm voxel centres (a pre-voxelized cloud: an OctoMap export, a grid-subsampled cloud),
-//! and on the bundled real scan, each also reported per point of Q.
+//! and on the bundled real scan, each also reported per point of Q; and the raw office
+//! modelled while it streams from a binary PLY file (reading included, the cloud never
+//! held whole), as every command reads a file.
 //!
 //! `cargo bench --bench environment` (set SCANWALK_BENCH_POINTS to change the size;
 //! default 7 M, the issue's target size).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use scanwalk::pointenv::io::{read_cloud, ReadOptions};
+use scanwalk::pointenv::io::{read_cloud, write_cloud, CloudFile, ReadOptions, WriteOptions};
 use scanwalk::pointenv::{synth, EnvironmentBuilder, PointCloud};
 
 /// The pre-voxelized cloud's grid: Q's own default voxel (the hardest case, issue 13).
@@ -35,6 +37,24 @@ fn build(c: &mut Criterion) {
         group.throughput(Throughput::Elements(model.q().len() as u64));
         group.bench_function(name, |b| {
             b.iter(|| EnvironmentBuilder::default().build(cloud).map(|m| m.regions().len()))
+        });
+    }
+    // The same office streamed from disk: the file written once beside the other bench
+    // clouds (target/bench-clouds), read twice a build.
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/target/bench-clouds");
+    let file = std::path::PathBuf::from(dir).join(format!("bench_office_{points}.ply"));
+    let written = file.exists()
+        || (std::fs::create_dir_all(dir).is_ok()
+            && write_cloud(&file, &cloud, &WriteOptions::default()).is_ok());
+    let opts = ReadOptions::default();
+    if let (true, Ok(model)) = (written, EnvironmentBuilder::default().build(&cloud)) {
+        group.throughput(Throughput::Elements(model.q().len() as u64));
+        group.bench_function(format!("build_{}k_streamed_from_ply", points / 1000), |b| {
+            b.iter(|| {
+                EnvironmentBuilder::default()
+                    .build_streamed(&mut CloudFile::new(&file, &opts), &mut |_| {})
+                    .map(|m| m.regions().len())
+            })
         });
     }
     group.finish();
