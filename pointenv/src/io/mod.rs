@@ -6,8 +6,9 @@
 //! text.
 //!
 //! Each binary format is a cargo feature of pointenv (`ply`, `pcd`, `las`, `e57`; all on
-//! by default as `formats`); text needs none. A format left out of the build reads and
-//! writes as an [`Error::Unsupported`] naming its feature.
+//! by default as `formats`); text needs none. A format left out of the build reads as
+//! an [`Error::Unsupported`] naming its feature, and so writes, except PLY, which this
+//! crate writes itself.
 //!
 //! Untrusted input is safe to read: a truncated, garbage or lying file gives a typed
 //! [`Error`] naming the file and what is wrong, never a panic or a hang, and every header

@@ -63,18 +63,12 @@ impl PhaseSample {
         self.seen += 1;
     }
 
-    /// The sample of a cloud in memory, the same as offering every point in turn.
+    /// The sample of a cloud in memory: its points offered in turn (a comparison each), so
+    /// that a cloud in memory and the same cloud streamed sample alike by construction.
     pub(crate) fn of(points: &[DVec3]) -> Self {
-        let mut stride = 1u64;
-        while (points.len() as u64).div_ceil(stride) > SAMPLES as u64 {
-            stride *= 2;
-        }
-        Self {
-            points: points.iter().step_by(stride as usize).copied().collect(),
-            stride,
-            seen: points.len() as u64,
-            next: 0,
-        }
+        let mut sample = Self::new();
+        points.iter().for_each(|p| sample.offer(*p));
+        sample
     }
 
     /// Per axis, the phase `φ ∈ [0, 1)` (in voxels) shared by the sampled coordinates
@@ -128,15 +122,18 @@ mod tests {
     }
 
     #[test]
-    fn a_streamed_sample_is_the_sample_in_memory() {
+    fn the_sample_is_every_stride_th_point_with_the_least_power_of_two_stride() {
         for n in [0usize, 1, 7, SAMPLES, SAMPLES + 1, 2 * SAMPLES + 3, 5 * SAMPLES - 1] {
             let pts: Vec<DVec3> = (0..n).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
-            let mut streamed = PhaseSample::new();
-            pts.iter().for_each(|p| streamed.offer(*p));
-            let whole = PhaseSample::of(&pts);
-            assert_eq!(streamed.points, whole.points, "n = {n}");
-            assert_eq!(streamed.stride, whole.stride, "n = {n}");
-            let k = whole.points.len();
+            let mut stride = 1usize;
+            while n.div_ceil(stride) > SAMPLES {
+                stride *= 2;
+            }
+            let expected: Vec<DVec3> = pts.iter().step_by(stride).copied().collect();
+            let sample = PhaseSample::of(&pts);
+            assert_eq!(sample.points, expected, "n = {n}");
+            assert_eq!(sample.stride, stride as u64, "n = {n}");
+            let k = sample.points.len();
             assert!(k <= SAMPLES && (k == n || k > SAMPLES / 2), "n = {n}: {k} sampled");
         }
     }
