@@ -124,7 +124,7 @@ pub fn write_report_with(
     options: &ReportOptions,
 ) -> Result<Vec<PathBuf>, ReportError> {
     create_dir(dir)?;
-    remove_old_pictures(dir, &["plan_", "stick_", "edge_"])?;
+    remove_old_pictures(dir, &["plan_", "stick_", "edge_", "place_"])?;
     let mut written = Vec::new();
 
     let all: Vec<&Evaluation> = evaluations.iter().map(|t| t.evaluation).collect();
@@ -174,6 +174,7 @@ pub fn write_report_with(
         }
         written.extend(write_stick_pictures(dir, &name, model, t)?);
         written.extend(write_edge_profiles(dir, &name, model, t)?);
+        written.extend(write_place_pictures(dir, &name, model, t)?);
     }
     if options.scene {
         written.extend(write_scene_and_viewer(dir, model, evaluations, &storeys)?);
@@ -379,9 +380,7 @@ fn write_edge_profiles(
 ) -> Result<Vec<PathBuf>, ReportError> {
     let mut written = Vec::new();
     for (n, f) in marked_findings(t.evaluation).iter().enumerate() {
-        let level =
-            matches!(f.element.as_deref(), Some("threshold" | "level change" | "single step"));
-        if !level || f.severity < Severity::CannotTell {
+        if !is_level_change(f) || f.severity < Severity::CannotTell {
             continue;
         }
         let Some(fit) = crate::edge_profile::fit_across(model, DVec3::from_array(f.location))
@@ -391,6 +390,40 @@ fn write_edge_profiles(
         let title = format!("{}. [{}] {}", n + 1, severity_name(f.severity), f.message);
         let path = dir.join(format!("edge_{name}_{}.svg", n + 1));
         write_file(&path, crate::edge_profile::profile_svg(&fit, &title).as_bytes())?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// A level-change finding: its picture is the profile across its edge.
+fn is_level_change(f: &Finding) -> bool {
+    matches!(f.element.as_deref(), Some("threshold" | "level change" | "single step"))
+}
+
+/// A picture of the place (`place_<profile>_<n>.svg`, `n` the finding's number on the
+/// plan) for each other measured finding of the building that the scan flags or cannot
+/// decide: the scan from above and a section, with its quality there.
+fn write_place_pictures(
+    dir: &Path,
+    name: &str,
+    model: &EnvironmentModel,
+    t: &Traced,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let mut written = Vec::new();
+    for (n, f) in marked_findings(t.evaluation).iter().enumerate() {
+        let doubtful = matches!(f.severity, Severity::Violation | Severity::CannotTell);
+        if !doubtful || f.uncertainty.is_none() || is_level_change(f) || is_about_body(f) {
+            continue;
+        }
+        let title = format!(
+            "{}. [{}] {}{}",
+            n + 1,
+            severity_name(f.severity),
+            f.message,
+            f.uncertainty_note()
+        );
+        let path = dir.join(format!("place_{name}_{}.svg", n + 1));
+        write_file(&path, crate::place_picture::place_svg(model, f, &title).as_bytes())?;
         written.push(path);
     }
     Ok(written)

@@ -21,6 +21,7 @@ pub use routegraph;
 
 pub mod edge_profile;
 pub mod evaluation_report;
+pub mod place_picture;
 pub mod plan;
 pub mod report;
 pub mod scenario;

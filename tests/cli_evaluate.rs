@@ -53,6 +53,37 @@ fn evaluate_json_has_the_documented_keys_and_writes_its_report() {
     for file in ["report.json", "summary.txt", "plan_wheelchair_storey0.png"] {
         assert!(report.join(file).is_file(), "no {file} in the report");
     }
+    // A picture for each doubtful finding (docs/uncertainty.md): level changes their edge
+    // profile, every other measure of the building its place.
+    let doubtful = |f: &&Value| {
+        matches!(f["severity"].as_str(), Some("violation" | "cannot_tell"))
+            && f["uncertainty"].is_number()
+    };
+    let level = ["threshold", "level change", "single step"];
+    let findings = v["findings"].as_array().expect("findings");
+    let (edges, places) = findings.iter().filter(doubtful).fold((0, 0), |(e, p), f| {
+        let rule = f["rule"].as_str().unwrap_or_default();
+        if level.contains(&f["element"].as_str().unwrap_or_default()) {
+            (e + 1, p)
+        } else if rule.contains("body") || rule.contains("toe") {
+            (e, p)
+        } else {
+            (e, p + 1)
+        }
+    });
+    let pictures = |prefix: &str| {
+        std::fs::read_dir(&report)
+            .expect("report")
+            .filter_map(Result::ok)
+            .filter(|e| e.file_name().to_string_lossy().starts_with(prefix))
+            .map(|e| std::fs::read_to_string(e.path()).expect("svg"))
+            .collect::<Vec<_>>()
+    };
+    assert!(places > 0, "the 0.75 m door is a doubtful finding: {out}");
+    let place_pictures = pictures("place_wheelchair_");
+    assert_eq!(place_pictures.len(), places, "place pictures");
+    assert!(place_pictures.iter().all(|s| s.starts_with("<svg") && s.contains("±")));
+    assert!(pictures("edge_wheelchair_").len() <= edges, "edge profiles");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

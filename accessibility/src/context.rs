@@ -6,6 +6,7 @@ use glam::DVec3;
 use pointenv::EnvironmentModel;
 use routegraph::{Edge, Node, Plan, RouteGraph};
 
+use crate::place::PlaceUncertainty;
 use crate::profile::Profile;
 use crate::rules::{Limits, RuleSet};
 
@@ -46,6 +47,12 @@ impl<'a> Context<'a> {
     /// The rule set's limits.
     pub fn limits(&self) -> &'static Limits {
         self.rules.limits()
+    }
+
+    /// The standard uncertainties of measures at places of the model (see
+    /// [`PlaceUncertainty`]).
+    pub fn place(&self) -> PlaceUncertainty<'a, EnvironmentModel> {
+        PlaceUncertainty::new(self.model)
     }
 
     /// The route's nodes in walking order (empty without a route).

@@ -136,10 +136,11 @@ impl Finding {
         {
             let need = needed_uncertainty(self.measured, limit);
             self.needed_uncertainty = Some(need);
-            let (scale, unit) =
-                if self.unit == "m" { (1000.0, "mm") } else { (1.0, self.unit.as_str()) };
+            // Degrees are judged to hundredths (a 1:12 ramp is 4.76°).
+            let (scale, unit, d) =
+                if self.unit == "m" { (1000.0, "mm", 1) } else { (1.0, self.unit.as_str(), 2) };
             self.message = format!(
-                "{}: cannot tell at this scan quality (±{:.1} {unit} at 2u of a limit {:.1} {unit} away); deciding needs an uncertainty of {:.1} {unit} or less",
+                "{}: cannot tell at this scan quality (±{:.d$} {unit} at 2u of a limit {:.d$} {unit} away); deciding needs an uncertainty of {:.d$} {unit} or less",
                 self.message,
                 COVERAGE_K * u * scale,
                 (self.measured - limit).abs() * scale,

@@ -39,6 +39,7 @@ pub mod error;
 pub mod evaluation;
 pub mod finding;
 pub mod many;
+pub mod place;
 pub mod profile;
 pub mod report;
 pub mod rules;
@@ -55,6 +56,7 @@ pub use finding::{Bound, Finding, Severity};
 /// so that a user need not match its version by hand.
 pub use glam;
 pub use many::{evaluate_many, Blocking, BuildingTable, Pair, Row};
+pub use place::PlaceUncertainty;
 pub use profile::{Profile, ProfileKind, StairPattern};
 pub use report::text_summary;
 pub use rules::{Limit, Limits, RuleSet};

@@ -135,9 +135,10 @@ pub mod japan {
 /// 3/8 in = 9.5 mm between the largest and smallest in a flight. Both rule sets use it.
 pub const UNIFORMITY_M: f64 = ibc2018::UNIFORMITY_M;
 
-/// Measurement tolerances: a measured value beyond its limit by less than these is a
-/// Warning ("at the limit"), not a Violation, because the scan cannot tell (voxels of 5 cm,
-/// range noise of a few mm, plane fits over a region).
+/// The method's validated accuracy, as expanded uncertainties (`2u`): what the model gets
+/// wrong on a clean scan, measured against synthetic truth. Each is the floor of a
+/// measure's uncertainty; the scan's own noise and density at the place add to it
+/// ([`PlaceUncertainty`](crate::PlaceUncertainty), `docs/uncertainty.md`).
 pub mod tolerance {
     /// Widths from clearance cylinders (route graph tests: within 2 cm of the truth).
     pub const WIDTH_M: f64 = 0.01;

@@ -3,7 +3,7 @@
 
 use dhm::{Body, Joint, Side, WorldTransforms};
 use glam::DVec3;
-use pointenv::ObstacleQuery;
+use pointenv::{ObstacleQuery, WalkSurface};
 
 use super::Criterion;
 use crate::context::Context;
@@ -173,7 +173,7 @@ impl Criterion for BodyClearance {
         else {
             return;
         };
-        let mut f = Finding::info(
+        let f = Finding::info(
             "body/clearance",
             "digital human segments as capsules (radii from ANSUR II means, scaled by \
              stature) against obstacle points, every 10th frame",
@@ -189,6 +189,12 @@ impl Criterion for BodyClearance {
             },
         )
         .with_element(segment);
+        // Where the obstacle's face is, as the scan there places it: one of a width's two
+        // faces, so the width's validated accuracy over √2.
+        let floor = crate::rules::tolerance::WIDTH_M / std::f64::consts::SQRT_2;
+        // Read on the floor under the place (the scan's quality is its walk surface's).
+        let floor_at = ctx.model.support_below(at, 0.0).map_or(at, |s| at.truncate().extend(s.z));
+        let mut f = f.with_uncertainty(ctx.place().face(floor_at, floor));
         if clear < 0.0 {
             f.severity = Severity::Warning;
             f.limit = Some(0.0);

@@ -200,7 +200,8 @@ impl Criterion for ClearWidth {
             };
             let element = if place.is_door { "door" } else { "passage" };
             let m = place.width_m;
-            let f = match judge(m, limit.value, Bound::AtLeast, tolerance::WIDTH_M) {
+            let u = ctx.place().width(place.location, tolerance::WIDTH_M);
+            let f = match judge(m, limit.value, Bound::AtLeast, COVERAGE_K * u) {
                 Some(sev) => Finding::against(
                     limit,
                     sev,
@@ -225,7 +226,7 @@ impl Criterion for ClearWidth {
                     format!("{what} {:.0} mm wide: passes", m * 1000.0),
                 ),
             };
-            out.push(f.with_uncertainty(tolerance::WIDTH_M / COVERAGE_K).with_element(element));
+            out.push(f.with_uncertainty(u).with_element(element));
         }
         let need = ctx.profile.width_m();
         if ctx.profile.footprint_m.is_some() && w < need {

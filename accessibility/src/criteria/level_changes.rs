@@ -379,8 +379,8 @@ impl Criterion for LevelChanges {
             };
             let at = (a.position + b.position) * 0.5;
             // The step measured across its edge: two planes fitted either side. Where that
-            // fails (too few columns either side), the regions' heights, with the method's
-            // validated accuracy as the uncertainty.
+            // fails (too few columns either side), the regions' heights, with the scan's
+            // resolution of the two surfaces there and the method's validated accuracy.
             let dir = (b.position - a.position).truncate();
             let measured = fit_edge(ctx.model, at, dir, e.step_m * 0.5 + 0.05, &mut buf)
                 .and_then(|f| f.step)
@@ -394,7 +394,7 @@ impl Criterion for LevelChanges {
                         }
                         _ => e.step_m,
                     };
-                    (h, tolerance::HEIGHT_M)
+                    (h, ctx.place().rise(a.position, b.position, tolerance::HEIGHT_M))
                 }
             };
             self.judge(ctx, h, u, at, "single step", out);

@@ -7,8 +7,10 @@ mod level_changes;
 mod ramps;
 mod reachability;
 mod refusal;
+mod slope_fit;
 mod slopes;
 mod stair_landings;
+mod stair_measure;
 mod stairs;
 mod toe_clearance;
 mod turning_space;
@@ -21,12 +23,16 @@ pub use level_changes::{
     route_samples, surface_changes, ChangeKind, LevelChanges, RouteSample, RouteSurface,
     SurfaceChange,
 };
-pub use ramps::{trimmed_slopes_deg, Ramps};
+pub use ramps::{trimmed_slopes, trimmed_slopes_deg, Ramps};
 pub use reachability::{describe_stop, Reachability, StopDescription};
 pub use refusal::{blockers, refusal_reason, Blocker};
+pub use slope_fit::SlopeFit;
 pub use slopes::Slopes;
 pub use stair_landings::{landings, StairLanding};
-pub use stairs::{judge_flight, riser_index, route_flights, Flight, Stairs};
+pub use stair_measure::{surface_height, SurfaceHeight};
+pub use stairs::{
+    flight_of_stair, judge_flight, riser_index, route_flights, Flight, Measured, Stairs,
+};
 pub use toe_clearance::{min_toe_clearance, ToeClearance};
 pub use turning_space::{free_diameter, TurningSpace};
 pub use walk_figures::{WalkFigures, TURN_COUNT_DEG};

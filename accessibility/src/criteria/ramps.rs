@@ -7,17 +7,26 @@ use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, ratio, slope_deg, Bound, Finding};
 use crate::rules::{ada2010, tolerance, Limit, Limits};
-use crate::uncertainty::COVERAGE_K;
+use crate::uncertainty::{combine, COVERAGE_K};
 
-/// One sloped run as the criteria judge it.
+use super::slope_fit::SlopeFit;
+
+/// One sloped run as the criteria judge it, each measure with its standard uncertainty.
 #[derive(Debug, Clone, PartialEq)]
 struct Run {
     element: String,
     slope_deg: f64,
-    cross_slope_deg: Option<f64>,
-    rise_m: Option<f64>,
-    width_m: Option<f64>,
+    u_slope_deg: f64,
+    cross_slope_deg: Option<(f64, f64)>,
+    rise_m: Option<(f64, f64)>,
+    width_m: Option<(f64, f64)>,
     location: DVec3,
+}
+
+/// Standard uncertainty of a fitted slope (degrees): the fit's own, with the method's
+/// validated accuracy.
+fn slope_u(fit_u_deg: Option<f64>) -> f64 {
+    combine(&[tolerance::SLOPE_DEG / COVERAGE_K, fit_u_deg.unwrap_or(0.0)])
 }
 
 /// The slope limit for a ramp of total rise `rise` (Japan allows 1:8 up to 16 cm).
@@ -33,7 +42,8 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
     let sl = slope_limit(lim, total_rise);
     let limit_deg = slope_deg(sl.value);
     let el = &run.element;
-    if let Some(sev) = judge(run.slope_deg, limit_deg, Bound::AtMost, tolerance::SLOPE_DEG) {
+    if let Some(sev) = judge(run.slope_deg, limit_deg, Bound::AtMost, COVERAGE_K * run.u_slope_deg)
+    {
         out.push(
             Finding::against(
                 sl,
@@ -49,13 +59,13 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
                     ratio(sl.value)
                 ),
             )
-            .with_uncertainty(tolerance::SLOPE_DEG / COVERAGE_K)
+            .with_uncertainty(run.u_slope_deg)
             .with_element(el.clone()),
         );
     }
-    if let Some(rise) = run.rise_m {
+    if let Some((rise, u)) = run.rise_m {
         let l = &lim.ramp_rise_per_run;
-        if let Some(sev) = judge(rise, l.value, Bound::AtMost, tolerance::HEIGHT_M) {
+        if let Some(sev) = judge(rise, l.value, Bound::AtMost, COVERAGE_K * u) {
             out.push(
                 Finding::against(
                     l,
@@ -66,14 +76,14 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
                     run.location,
                     format!("{el}: rises {:.0} mm in one run", rise * 1000.0),
                 )
-                .with_uncertainty(tolerance::HEIGHT_M / COVERAGE_K)
+                .with_uncertainty(u)
                 .with_element(el.clone()),
             );
         }
     }
-    if let Some(w) = run.width_m {
+    if let Some((w, u)) = run.width_m {
         let l = &lim.ramp_width;
-        if let Some(sev) = judge(w, l.value, Bound::AtLeast, tolerance::WIDTH_M) {
+        if let Some(sev) = judge(w, l.value, Bound::AtLeast, COVERAGE_K * u) {
             out.push(
                 Finding::against(
                     l,
@@ -84,14 +94,14 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
                     run.location,
                     format!("{el}: {:.0} mm wide", w * 1000.0),
                 )
-                .with_uncertainty(tolerance::WIDTH_M / COVERAGE_K)
+                .with_uncertainty(u)
                 .with_element(el.clone()),
             );
         }
     }
-    if let (Some(cs), Some(l)) = (run.cross_slope_deg, &lim.cross_slope) {
+    if let (Some((cs, u)), Some(l)) = (run.cross_slope_deg, &lim.cross_slope) {
         let limit_deg = slope_deg(l.value);
-        if let Some(sev) = judge(cs.abs(), limit_deg, Bound::AtMost, tolerance::SLOPE_DEG) {
+        if let Some(sev) = judge(cs.abs(), limit_deg, Bound::AtMost, COVERAGE_K * u) {
             out.push(
                 Finding::against(
                     l,
@@ -102,7 +112,7 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
                     run.location,
                     format!("{el}: cross slope {:.2}°", cs.abs()),
                 )
-                .with_uncertainty(tolerance::SLOPE_DEG / COVERAGE_K)
+                .with_uncertainty(u)
                 .with_element(el.clone()),
             );
         }
@@ -140,23 +150,32 @@ fn judge_model_ramp(ctx: &Context, ramp: &Ramp, out: &mut Vec<Finding>) {
             |g| g.centroid,
         );
         // The slopes are measured here again, over the run's points with its ends trimmed
-        // (see `trimmed_slopes_deg`); the model's own figures when that is not possible.
+        // (see `trimmed_slopes`); the model's own figures when that is not possible.
+        let fit = trimmed_slopes(ctx.model, r.region);
         let (slope, cross) =
-            trimmed_slopes_deg(ctx.model, r.region).unwrap_or((r.slope_deg, r.cross_slope_deg));
+            fit.map_or((r.slope_deg, r.cross_slope_deg), |f| (f.running_deg, f.cross_deg));
+        let mid = |e: &pointenv::Segment| (e.a + e.b) * 0.5;
+        let place = ctx.place();
         let run = Run {
             element: format!("ramp {} run {k}", ramp.id),
             slope_deg: slope,
-            cross_slope_deg: Some(cross),
-            rise_m: Some(r.rise_m),
-            width_m: Some(r.width_m),
+            u_slope_deg: slope_u(fit.map(|f| f.u_running_deg)),
+            cross_slope_deg: Some((cross, slope_u(fit.map(|f| f.u_cross_deg)))),
+            rise_m: Some((
+                r.rise_m,
+                place.rise(mid(&r.low_end), mid(&r.high_end), tolerance::HEIGHT_M),
+            )),
+            width_m: Some((r.width_m, place.width(location, tolerance::WIDTH_M))),
             location,
         };
         judge_run(ctx, &run, Some(rise), out);
     }
     let l = &ctx.limits().landing_length;
     for (k, landing) in ramp.landings.iter().enumerate() {
-        if let Some(sev) = judge(landing.length_m, l.value, Bound::AtLeast, tolerance::LENGTH_M) {
-            let at = ctx.model.region(landing.region).map_or(at, |g| g.centroid);
+        let at = ctx.model.region(landing.region).map_or(at, |g| g.centroid);
+        // Read where the landing is: a landing round a corner has its centroid off it.
+        let u = ctx.place().width(on_region(ctx.model, landing.region, at), tolerance::LENGTH_M);
+        if let Some(sev) = judge(landing.length_m, l.value, Bound::AtLeast, COVERAGE_K * u) {
             out.push(
                 Finding::against(
                     l,
@@ -171,11 +190,23 @@ fn judge_model_ramp(ctx: &Context, ramp: &Ramp, out: &mut Vec<Finding>) {
                         landing.length_m * 1000.0
                     ),
                 )
-                .with_uncertainty(tolerance::LENGTH_M / COVERAGE_K)
+                .with_uncertainty(u)
                 .with_element(format!("ramp {} landing {k}", ramp.id)),
             );
         }
     }
+}
+
+/// The column of region `region` nearest `at`, at the region's height (`at` when the
+/// region has none).
+fn on_region(model: &pointenv::EnvironmentModel, region: u32, at: DVec3) -> DVec3 {
+    let z = model.region(region).map_or(at.z, |g| g.height_m);
+    model
+        .region_footprint(region)
+        .min_by(|a, b| {
+            a.distance_squared(at.truncate()).total_cmp(&b.distance_squared(at.truncate()))
+        })
+        .map_or(at, |c| c.extend(z))
 }
 
 /// Share of a sloped region's length trimmed at each end before the slope fit: a run's
@@ -186,55 +217,20 @@ const TRIM: f64 = 0.2;
 /// ragged scan edges).
 const TRIM_SIDE: f64 = 0.1;
 
-/// Running and cross slope of a sloped region (degrees): a least-squares plane
-/// z = a + b·t + c·u over its points, t along the region's gradient and u across it, with
-/// the ends (20 %) and sides (10 %) trimmed. The whole-region plane reads a short run
-/// flatter than it is (the 1:8 ramp of the synthetic office: 6.5° against 7.1°), as the
-/// blend into the landings at its ends weighs much on a short run.
+/// Running and cross slope of a sloped region (degrees), as [`trimmed_slopes`] measures
+/// them.
 pub fn trimmed_slopes_deg(model: &pointenv::EnvironmentModel, region: u32) -> Option<(f64, f64)> {
+    trimmed_slopes(model, region).map(|f| (f.running_deg, f.cross_deg))
+}
+
+/// Running and cross slope of a sloped region with their standard uncertainties: a
+/// least-squares plane over its points along the region's gradient, with the ends (20 %)
+/// and sides (10 %) trimmed. The whole-region plane reads a short run flatter than it is
+/// (the 1:8 ramp of the synthetic office: 6.5° against 7.1°), as the blend into the
+/// landings at its ends weighs much on a short run.
+pub fn trimmed_slopes(model: &pointenv::EnvironmentModel, region: u32) -> Option<SlopeFit> {
     let g = model.region(region)?;
-    let dir = g.gradient.normalize_or_zero();
-    if dir == glam::DVec2::ZERO {
-        return None;
-    }
-    let q = model.q();
-    let pts: Vec<(f64, f64, f64)> = g
-        .points
-        .iter()
-        .filter_map(|&i| q.get(i as usize))
-        .map(|p| (p.truncate().dot(dir), dir.perp_dot(p.truncate()), p.z))
-        .collect();
-    let range = |f: fn(&(f64, f64, f64)) -> f64| {
-        pts.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)))
-    };
-    let (t0, t1) = range(|p| p.0);
-    let (u0, u1) = range(|p| p.1);
-    let (ta, tb) = (t0 + TRIM * (t1 - t0), t1 - TRIM * (t1 - t0));
-    let (ua, ub) = (u0 + TRIM_SIDE * (u1 - u0), u1 - TRIM_SIDE * (u1 - u0));
-    let mid: Vec<&(f64, f64, f64)> =
-        pts.iter().filter(|p| p.0 >= ta && p.0 <= tb && p.1 >= ua && p.1 <= ub).collect();
-    if mid.len() < 20 {
-        return None;
-    }
-    let n = mid.len() as f64;
-    let (mt, mu, mz) =
-        mid.iter().fold((0.0, 0.0, 0.0), |s, p| (s.0 + p.0 / n, s.1 + p.1 / n, s.2 + p.2 / n));
-    let (mut stt, mut suu, mut stu, mut stz, mut suz) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for p in &mid {
-        let (t, u, z) = (p.0 - mt, p.1 - mu, p.2 - mz);
-        stt += t * t;
-        suu += u * u;
-        stu += t * u;
-        stz += t * z;
-        suz += u * z;
-    }
-    let det = stt * suu - stu * stu;
-    if !(det.abs() > 1e-12) {
-        return None;
-    }
-    let b = (stz * suu - suz * stu) / det;
-    let c = (suz * stt - stz * stu) / det;
-    Some((b.abs().atan().to_degrees(), c.abs().atan().to_degrees()))
+    SlopeFit::of_region(model, region, g.gradient, TRIM, TRIM_SIDE)
 }
 
 /// Sloped stretches of the audited way (the route, or the way it was refused on) on regions no model ramp owns: consecutive route nodes on
@@ -270,11 +266,17 @@ fn route_runs(ctx: &Context) -> Vec<(Run, Option<f64>)> {
         }
         let Some(g) = ctx.model.region(region) else { continue };
         let rise = (start > 0 && i < nodes.len()).then(|| (level_z(i) - level_z(start - 1)).abs());
+        let fit = trimmed_slopes(ctx.model, region);
+        let rise_u = |r: f64| {
+            let (a, b) = (nodes[start - 1].position, nodes[i].position);
+            (r, ctx.place().rise(a, b, tolerance::HEIGHT_M))
+        };
         let run = Run {
             element: format!("sloped region {region}"),
-            slope_deg: trimmed_slopes_deg(ctx.model, region).map_or(g.slope_deg, |s| s.0),
-            cross_slope_deg: trimmed_slopes_deg(ctx.model, region).map(|s| s.1),
-            rise_m: rise,
+            slope_deg: fit.map_or(g.slope_deg, |f| f.running_deg),
+            u_slope_deg: slope_u(fit.map(|f| f.u_running_deg)),
+            cross_slope_deg: fit.map(|f| (f.cross_deg, slope_u(Some(f.u_cross_deg)))),
+            rise_m: rise.map(rise_u),
             width_m: None,
             location: g.centroid,
         };

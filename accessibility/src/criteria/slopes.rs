@@ -6,7 +6,9 @@ use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, ratio, slope_deg, Bound, Finding};
 use crate::rules::{ada2010, tolerance};
-use crate::uncertainty::COVERAGE_K;
+use crate::uncertainty::{combine, COVERAGE_K};
+
+use super::slope_fit::SlopeFit;
 
 /// Running and cross slopes of the walking surfaces the route crosses, judged region by
 /// region from each region's fitted plane (a whole-region fit: node-level gradients carry
@@ -47,12 +49,20 @@ impl Criterion for Slopes {
             let running = g.gradient.dot(dir).abs();
             let cross = g.gradient.perp_dot(dir).abs();
             let at = (a + b) * 0.5;
+            // The uncertainty of the region plane's slopes along and across the way: the
+            // fit's own over the region's points, with the method's validated accuracy.
+            let fit = SlopeFit::of_region(ctx.model, region, dir, 0.0, 0.0);
+            let u = |fit_u: Option<f64>| {
+                combine(&[tolerance::SLOPE_DEG / COVERAGE_K, fit_u.unwrap_or(0.0)])
+            };
+            let (u_running, u_cross) =
+                (u(fit.map(|f| f.u_running_deg)), u(fit.map(|f| f.u_cross_deg)));
             if steepest.is_none_or(|s| running > s.0) {
                 steepest = Some((running, at));
             }
             if let Some(l) = &lim.running_slope {
                 let (m, lim_deg) = (slope_deg(running), slope_deg(l.value));
-                if let Some(sev) = judge(m, lim_deg, Bound::AtMost, tolerance::SLOPE_DEG) {
+                if let Some(sev) = judge(m, lim_deg, Bound::AtMost, COVERAGE_K * u_running) {
                     out.push(
                         Finding::against(
                             l,
@@ -66,14 +76,14 @@ impl Criterion for Slopes {
                                 ratio(running)
                             ),
                         )
-                        .with_uncertainty(tolerance::SLOPE_DEG / COVERAGE_K)
+                        .with_uncertainty(u_running)
                         .with_element(format!("region {region}")),
                     );
                 }
             }
             if let Some(l) = &lim.cross_slope {
                 let (m, lim_deg) = (slope_deg(cross), slope_deg(l.value));
-                if let Some(sev) = judge(m, lim_deg, Bound::AtMost, tolerance::SLOPE_DEG) {
+                if let Some(sev) = judge(m, lim_deg, Bound::AtMost, COVERAGE_K * u_cross) {
                     out.push(
                         Finding::against(
                             l,
@@ -84,7 +94,7 @@ impl Criterion for Slopes {
                             at,
                             format!("cross slope {m:.2}° ({}) on region {region}", ratio(cross)),
                         )
-                        .with_uncertainty(tolerance::SLOPE_DEG / COVERAGE_K)
+                        .with_uncertainty(u_cross)
                         .with_element(format!("region {region}")),
                     );
                 }

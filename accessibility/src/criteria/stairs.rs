@@ -2,27 +2,45 @@
 //! the clear width, the rise of the flight and the landings at its ends.
 
 use glam::{DVec2, DVec3};
-use pointenv::Stair;
+use pointenv::{EnvironmentModel, Stair};
 
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, Bound, Finding, Severity};
+use crate::place::PlaceUncertainty;
 use crate::rules::{tolerance, Limit};
-use crate::uncertainty::COVERAGE_K;
+use crate::uncertainty::{combine, COVERAGE_K};
 
 /// Step edges closer than this (m, horizontally) belong to one flight when no stair is in
 /// the model (two goings: a flight's nosings are a going apart).
 const FLIGHT_LINK_M: f64 = 0.75;
+
+/// One figure of a flight as measured on the scan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measured {
+    /// The value (m).
+    pub value_m: f64,
+    /// Where it is reported.
+    pub at: DVec3,
+    /// Its standard uncertainty (m), from the scan there and the method's accuracy
+    /// ([`PlaceUncertainty`](crate::PlaceUncertainty)).
+    pub uncertainty_m: f64,
+}
+
+/// How far from a nosing, along the flight, the surfaces either side of its riser are read
+/// for their heights' uncertainty (m). Chosen: 0.1 m, inside the shortest tread the issue
+/// asks for (0.15 m) and clear of the nosing's mixed columns.
+const RISER_READ_M: f64 = 0.1;
 
 /// A flight of steps the route climbs or descends.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Flight {
     /// The model's stair, when the model names one.
     pub stair: Option<usize>,
-    /// Riser heights (m) bottom to top, each with its location (the nosing's middle).
-    pub risers: Vec<(f64, DVec3)>,
-    /// Tread goings (m) bottom to top, each with its location.
-    pub goings: Vec<(f64, DVec3)>,
+    /// Riser heights bottom to top, each at the nosing's middle.
+    pub risers: Vec<Measured>,
+    /// Tread goings bottom to top, each at its tread.
+    pub goings: Vec<Measured>,
     /// The route's step edges on it.
     pub edges: Vec<u32>,
 }
@@ -34,14 +52,39 @@ impl Flight {
     }
 }
 
-fn flight_of_stair(s: &Stair, ctx: &Context) -> Flight {
+/// The middle of stair `s`'s nosing `i`.
+fn nosing_middle(s: &Stair, i: usize) -> Option<DVec3> {
+    s.nosings.get(i).map(|n| (n.a + n.b) * 0.5)
+}
+
+/// The flight of a model stair: its risers measured again surface by surface
+/// ([`stair_measure::riser`](super::stair_measure::riser)), the model's where a surface is
+/// too thinly scanned for that, and its goings, each with its uncertainty.
+pub fn flight_of_stair(model: &EnvironmentModel, s: &Stair) -> Flight {
+    let place = PlaceUncertainty::new(model);
+    let mut buf = Vec::new();
     let risers = s
         .riser_heights_m
         .iter()
         .enumerate()
         .map(|(i, &h)| {
-            let at = s.nosings.get(i).map_or(DVec3::ZERO, |n| (n.a + n.b) * 0.5);
-            (h, at)
+            let at = nosing_middle(s, i).unwrap_or(DVec3::ZERO);
+            let floor = tolerance::HEIGHT_M / COVERAGE_K;
+            match super::stair_measure::riser(model, s, i, &mut buf) {
+                Some((above, below)) => Measured {
+                    value_m: above.z - below.z,
+                    at,
+                    uncertainty_m: combine(&[floor, above.se, below.se]),
+                },
+                None => {
+                    let ahead =
+                        s.directions.get(i).copied().unwrap_or(s.direction).normalize_or_zero();
+                    let step = (ahead * RISER_READ_M).extend(0.0);
+                    let (above, below) = (at + step, at - step - DVec3::Z * h);
+                    let u = place.rise(above, below, tolerance::HEIGHT_M);
+                    Measured { value_m: h, at, uncertainty_m: u }
+                }
+            }
         })
         .collect();
     let goings = s
@@ -49,12 +92,12 @@ fn flight_of_stair(s: &Stair, ctx: &Context) -> Flight {
         .iter()
         .enumerate()
         .map(|(i, &g)| {
-            let at = s
-                .treads
-                .get(i)
-                .and_then(|&t| ctx.model.region(t))
-                .map_or(DVec3::ZERO, |r| r.centroid);
-            (g, at)
+            let at =
+                s.treads.get(i).and_then(|&t| model.region(t)).map_or(DVec3::ZERO, |r| r.centroid);
+            // A going runs from its tread's nosing to the next one's.
+            let (a, b) = (nosing_middle(s, i).unwrap_or(at), nosing_middle(s, i + 1).unwrap_or(at));
+            let u = place.going(a, b, s.width_m, tolerance::GOING_M);
+            Measured { value_m: g, at, uncertainty_m: u }
         })
         .collect();
     Flight { stair: Some(s.id), risers, goings, edges: Vec::new() }
@@ -99,7 +142,7 @@ pub fn route_flights(ctx: &Context) -> Vec<Flight> {
             Some(s) => match flights.iter_mut().find(|f| f.stair == Some(s.id)) {
                 Some(f) => f.edges.push(id),
                 None => {
-                    let mut f = flight_of_stair(s, ctx);
+                    let mut f = flight_of_stair(ctx.model, s);
                     f.edges.push(id);
                     flights.push(f);
                 }
@@ -139,16 +182,21 @@ fn flight_of_chain(
     chain: &[(u32, &routegraph::Edge)],
     mid: &dyn Fn(&routegraph::Edge) -> DVec3,
 ) -> Flight {
+    let place = ctx.place();
     let height = |r: u32| ctx.model.region(r).map(|r| r.height_m);
     let dir = (mid(chain[chain.len() - 1].1) - mid(chain[0].1)).truncate().normalize_or_zero();
     let risers = chain
         .iter()
         .map(|(_, e)| {
-            let h = match (height(e.regions[0]), height(e.regions[1])) {
-                (Some(a), Some(b)) => (a - b).abs(),
-                _ => e.step_m,
+            let at = mid(e);
+            let (h, u) = match (height(e.regions[0]), height(e.regions[1])) {
+                (Some(a), Some(b)) => {
+                    let side = |z: f64| DVec3::new(at.x, at.y, z);
+                    ((a - b).abs(), place.rise(side(a), side(b), tolerance::HEIGHT_M))
+                }
+                _ => (e.step_m, place.rise(at, at, tolerance::HEIGHT_M)),
             };
-            (h, mid(e))
+            Measured { value_m: h, at, uncertainty_m: u }
         })
         .collect();
     // Treads: the regions between consecutive risers.
@@ -164,7 +212,8 @@ fn flight_of_chain(
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
             if lo.is_finite() {
                 let at = ctx.model.region(t).map_or(mid(w[0].1), |r| r.centroid);
-                goings.push((hi - lo + voxel, at));
+                let u = place.length(mid(w[0].1), mid(w[1].1), tolerance::LENGTH_M);
+                goings.push(Measured { value_m: hi - lo + voxel, at, uncertainty_m: u });
             }
         }
     }
@@ -179,25 +228,16 @@ pub struct Stairs {
     pub all: bool,
 }
 
-/// The measurement tolerance of a figure of `flight`: risers from heights; treads from the
-/// model's nosing lines for a model stair, from region footprints for loose steps.
-fn tread_tolerance(what: &str, flight: &str) -> f64 {
-    if what.starts_with("riser") {
-        tolerance::HEIGHT_M
-    } else if flight.starts_with("stair") {
-        tolerance::GOING_M
-    } else {
-        tolerance::LENGTH_M
-    }
-}
-
-fn worst(values: &[(f64, DVec3)], larger: bool) -> Option<(usize, f64, DVec3)> {
-    values
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.0.is_finite())
-        .max_by(|a, b| if larger { a.1 .0.total_cmp(&b.1 .0) } else { b.1 .0.total_cmp(&a.1 .0) })
-        .map(|(i, v)| (i, v.0, v.1))
+/// The largest (or smallest) finite value and its index.
+fn worst(values: &[Measured], larger: bool) -> Option<(usize, Measured)> {
+    values.iter().copied().enumerate().filter(|(_, v)| v.value_m.is_finite()).max_by(|a, b| {
+        let (a, b) = (a.1.value_m, b.1.value_m);
+        if larger {
+            a.total_cmp(&b)
+        } else {
+            b.total_cmp(&a)
+        }
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -205,14 +245,14 @@ fn check(
     out: &mut Vec<Finding>,
     limit: &Limit,
     bound: Bound,
-    values: &[(f64, DVec3)],
+    values: &[Measured],
     what: &str,
     flight: &str,
     guidance: bool,
 ) {
-    let Some((i, v, at)) = worst(values, bound == Bound::AtMost) else { return };
-    let tol = tread_tolerance(what, flight);
-    if let Some(mut sev) = judge(v, limit.value, bound, tol) {
+    let Some((i, m)) = worst(values, bound == Bound::AtMost) else { return };
+    let (v, at, u) = (m.value_m, m.at, m.uncertainty_m);
+    if let Some(mut sev) = judge(v, limit.value, bound, COVERAGE_K * u) {
         if guidance {
             // Guidance is advisory: a value the scan cannot decide against it is no line.
             if sev == Severity::CannotTell {
@@ -235,7 +275,7 @@ fn check(
                     limit.value * 1000.0
                 ),
             )
-            .with_uncertainty(tol / COVERAGE_K)
+            .with_uncertainty(u)
             .with_element(format!("{flight} {what} {i}")),
         );
     }
@@ -245,9 +285,11 @@ fn check(
 pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
     let lim = ctx.limits();
     let name = f.name();
-    let at = f.risers.first().map_or(DVec3::ZERO, |r| r.1);
-    let range = |v: &[(f64, DVec3)]| {
-        v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x.0), h.max(x.0)))
+    let at = f.risers.first().map_or(DVec3::ZERO, |r| r.at);
+    let range = |v: &[Measured]| {
+        v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+            (l.min(x.value_m), h.max(x.value_m))
+        })
     };
     let (rlo, rhi) = range(&f.risers);
     let (glo, ghi) = range(&f.goings);
@@ -292,13 +334,17 @@ pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
         check(out, l, Bound::AtLeast, &f.goings, "tread", &name, true);
     }
     for (what, v, lo, hi) in [("risers", &f.risers, rlo, rhi), ("treads", &f.goings, glo, ghi)] {
-        let tol = tread_tolerance(what, &name);
         if v.len() < 2 {
             continue;
         }
         let spread = hi - lo;
-        if let Some(sev) = judge(spread, lim.uniformity.value, Bound::AtMost, tol) {
-            let at = worst(v, true).map_or(at, |w| w.2);
+        // The spread's two ends are measured apart: their uncertainties add.
+        let (Some((_, top)), Some((_, bottom))) = (worst(v, true), worst(v, false)) else {
+            continue;
+        };
+        let u = combine(&[top.uncertainty_m, bottom.uncertainty_m]);
+        if let Some(sev) = judge(spread, lim.uniformity.value, Bound::AtMost, COVERAGE_K * u) {
+            let at = top.at;
             out.push(
                 Finding::against(
                     &lim.uniformity,
@@ -309,7 +355,7 @@ pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
                     at,
                     format!("{name} {what} differ by {:.0} mm", spread * 1000.0),
                 )
-                .with_uncertainty(tol / COVERAGE_K)
+                .with_uncertainty(u)
                 .with_element(format!("{name} {what}")),
             );
         }
@@ -321,14 +367,15 @@ pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
 fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
     let lim = ctx.limits();
     let name = format!("stair {}", s.id);
-    let middle = |k: usize| s.nosings.get(k).map(|n| (n.a + n.b) * 0.5);
-    let at = middle(s.nosings.len() / 2).unwrap_or(DVec3::ZERO);
+    let place = ctx.place();
+    let at = nosing_middle(s, s.nosings.len() / 2).unwrap_or(DVec3::ZERO);
     if s.width_m.is_finite() && s.width_m > 0.0 {
+        let u = place.width(at, tolerance::WIDTH_M);
         for (limit, guidance) in
             [(Some(&lim.stair_width), false), (lim.guidance_stair_width.as_ref(), true)]
         {
             let Some(l) = limit else { continue };
-            if let Some(sev) = judge(s.width_m, l.value, Bound::AtLeast, tolerance::WIDTH_M) {
+            if let Some(sev) = judge(s.width_m, l.value, Bound::AtLeast, COVERAGE_K * u) {
                 if guidance && sev == Severity::CannotTell {
                     break;
                 }
@@ -348,7 +395,7 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
                             if guidance { " guidance" } else { " minimum" }
                         ),
                     )
-                    .with_uncertainty(tolerance::WIDTH_M / COVERAGE_K)
+                    .with_uncertainty(u)
                     .with_element(format!("{name} width")),
                 );
                 break;
@@ -357,7 +404,18 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
     }
     let rise = s.rise_m();
     let l = &lim.flight_rise;
-    if let Some(sev) = judge(rise, l.value, Bound::AtMost, tolerance::HEIGHT_M) {
+    // The flight's bottom surface before its first nosing, its top beyond the last.
+    let end = |i: usize, sign: f64| {
+        let ahead = s.directions.get(i).copied().unwrap_or(s.direction).normalize_or_zero();
+        nosing_middle(s, i).map(|m| m + (ahead * sign * RISER_READ_M).extend(0.0))
+    };
+    let first_riser = s.riser_heights_m.first().copied().unwrap_or(0.0);
+    let (bottom, top) = (
+        end(0, -1.0).map(|p| p - DVec3::Z * first_riser),
+        end(s.nosings.len().saturating_sub(1), 1.0),
+    );
+    let u_rise = place.rise(bottom.unwrap_or(at), top.unwrap_or(at), tolerance::HEIGHT_M);
+    if let Some(sev) = judge(rise, l.value, Bound::AtMost, COVERAGE_K * u_rise) {
         out.push(
             Finding::against(
                 l,
@@ -372,14 +430,15 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
                     l.value * 1000.0
                 ),
             )
-            .with_uncertainty(tolerance::HEIGHT_M / COVERAGE_K)
+            .with_uncertainty(u_rise)
             .with_element(name.clone()),
         );
     }
     let need = lim.landing_of_stair(s.width_m);
     let l = &lim.stair_landing_length;
     for landing in super::stair_landings::landings(ctx.model, s) {
-        if let Some(sev) = judge(landing.length_m, need, Bound::AtLeast, tolerance::LENGTH_M) {
+        let u = place.width(landing.at, tolerance::LENGTH_M);
+        if let Some(sev) = judge(landing.length_m, need, Bound::AtLeast, COVERAGE_K * u) {
             out.push(
                 Finding::against(
                     l,
@@ -396,7 +455,7 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
                         need * 1000.0
                     ),
                 )
-                .with_uncertainty(tolerance::LENGTH_M / COVERAGE_K)
+                .with_uncertainty(u)
                 .with_element(format!("{name} {} landing", landing.end)),
             );
         }
@@ -413,7 +472,7 @@ impl Criterion for Stairs {
         if self.all {
             for s in ctx.model.stairs() {
                 if !flights.iter().any(|f| f.stair == Some(s.id)) {
-                    flights.push(flight_of_stair(s, ctx));
+                    flights.push(flight_of_stair(ctx.model, s));
                 }
             }
         }

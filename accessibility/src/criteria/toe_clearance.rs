@@ -71,7 +71,9 @@ impl Criterion for ToeClearance {
             at,
             format!("smallest toe clearance {:.0} mm (step {step})", clear * 1000.0),
         )
-        .with_element(format!("step {step}"));
+        .with_element(format!("step {step}"))
+        // The surface under the toe as the scan resolves it; the toe itself is simulated.
+        .with_uncertainty(ctx.place().height(at, crate::rules::tolerance::HEIGHT_M));
         if clear < -CONTACT_TOLERANCE_M {
             f.severity = Severity::Warning;
             f.limit = Some(0.0);

@@ -92,8 +92,9 @@ impl Criterion for TurningSpace {
         let chair = ctx.profile.kind == ProfileKind::Wheelchair;
         for (p, what) in turning_places(ctx) {
             let d = free_diameter(ctx, p);
+            let u = ctx.place().width(p, tolerance::WIDTH_M);
             // A diameter the scan cannot decide is reported as a figure, as one that passes.
-            let missed = judge(d, l.value, Bound::AtLeast, tolerance::WIDTH_M)
+            let missed = judge(d, l.value, Bound::AtLeast, COVERAGE_K * u)
                 .filter(|s| *s == Severity::Violation);
             let sev = match missed {
                 Some(_) if chair => Severity::Warning,
@@ -116,7 +117,7 @@ impl Criterion for TurningSpace {
                         if missed.is_some() { " (too small)" } else { "" }
                     ),
                 )
-                .with_uncertainty(tolerance::WIDTH_M / COVERAGE_K)
+                .with_uncertainty(u)
                 .with_element(what),
             );
         }
