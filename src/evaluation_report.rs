@@ -395,9 +395,13 @@ fn write_edge_profiles(
     Ok(written)
 }
 
-/// A level-change finding: its picture is the profile across its edge.
+/// A level-change finding (a ramp's lip too): its picture is the profile across its edge.
 fn is_level_change(f: &Finding) -> bool {
-    matches!(f.element.as_deref(), Some("threshold" | "level change" | "single step"))
+    match f.element.as_deref() {
+        Some("threshold" | "level change" | "single step") => true,
+        Some(e) => e.ends_with(" lip"),
+        None => false,
+    }
 }
 
 /// A picture of the place (`place_<profile>_<n>.svg`, `n` the finding's number on the

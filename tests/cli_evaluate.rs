@@ -63,7 +63,8 @@ fn evaluate_json_has_the_documented_keys_and_writes_its_report() {
     let findings = v["findings"].as_array().expect("findings");
     let (edges, places) = findings.iter().filter(doubtful).fold((0, 0), |(e, p), f| {
         let rule = f["rule"].as_str().unwrap_or_default();
-        if level.contains(&f["element"].as_str().unwrap_or_default()) {
+        let element = f["element"].as_str().unwrap_or_default();
+        if level.contains(&element) || element.ends_with(" lip") {
             (e + 1, p)
         } else if rule.contains("body") || rule.contains("toe") {
             (e, p)

@@ -124,24 +124,8 @@ pub fn fit_edge<E: SurfaceEvidence + ?Sized>(
     if !at.is_finite() || !(band_m > 0.0) {
         return None;
     }
-    let n = d.perp();
-    buf.clear();
-    let radius = (REACH_M * REACH_M + HALF_WIDTH_M * HALF_WIDTH_M).sqrt();
-    env.surface_columns(at.truncate(), radius, at.z - band_m, at.z + band_m, buf);
-    let cols: Vec<(f64, f64, f64)> = buf
-        .iter()
-        .map(|c| {
-            let r = c.xy - at.truncate();
-            (r.dot(d), r.dot(n), c.z)
-        })
-        .filter(|&(u, v, _)| u.abs() <= REACH_M && v.abs() <= HALF_WIDTH_M)
-        .collect();
-    let side = |lo: f64, hi: f64| -> Vec<(DVec2, f64)> {
-        cols.iter()
-            .filter(|c| c.0 >= lo && c.0 <= hi)
-            .map(|&(u, v, z)| (DVec2::new(u, v), z))
-            .collect()
-    };
+    let cols = columns_across(env, at, d, band_m, buf);
+    let side = |lo, hi| side_of(&cols, lo, hi);
     let behind = LocalPlane::fit(&side(-REACH_M, -STEP_GAP_M));
     let ahead = LocalPlane::fit(&side(STEP_GAP_M, REACH_M));
     let step = match (behind, ahead) {
@@ -164,6 +148,95 @@ pub fn fit_edge<E: SurfaceEvidence + ?Sized>(
         _ => None,
     };
     Some(EdgeFit { at, dir: d, step, ridge, columns: cols, planes })
+}
+
+/// The walk-surface columns within [`REACH_M`] along `d` and [`HALF_WIDTH_M`] across of
+/// `at`, in the band `at.z ± band_m`, as `(u along, v across, z)`.
+fn columns_across<E: SurfaceEvidence + ?Sized>(
+    env: &E,
+    at: DVec3,
+    d: DVec2,
+    band_m: f64,
+    buf: &mut Vec<SurfaceColumn>,
+) -> Vec<(f64, f64, f64)> {
+    let n = d.perp();
+    buf.clear();
+    let radius = (REACH_M * REACH_M + HALF_WIDTH_M * HALF_WIDTH_M).sqrt();
+    env.surface_columns(at.truncate(), radius, at.z - band_m, at.z + band_m, buf);
+    buf.iter()
+        .map(|c| {
+            let r = c.xy - at.truncate();
+            (r.dot(d), r.dot(n), c.z)
+        })
+        .filter(|&(u, v, _)| u.abs() <= REACH_M && v.abs() <= HALF_WIDTH_M)
+        .collect()
+}
+
+/// The columns with `lo ≤ u ≤ hi`, as plane-fit samples.
+fn side_of(cols: &[(f64, f64, f64)], lo: f64, hi: f64) -> Vec<(DVec2, f64)> {
+    cols.iter().filter(|c| c.0 >= lo && c.0 <= hi).map(|&(u, v, z)| (DVec2::new(u, v), z)).collect()
+}
+
+/// A lip where two surfaces of different slope meet (a ramp run's end against its
+/// landing), measured across the line through `at` perpendicular to `dir`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LipFit {
+    /// Height ahead minus height behind where the surfaces meet (m).
+    pub offset_m: f64,
+    /// Its standard uncertainty (m).
+    pub uncertainty_m: f64,
+    /// Where they meet, along `dir` from `at` (m).
+    pub junction_m: f64,
+}
+
+/// Measures a lip across the line through `at` perpendicular to `dir`: each side's plane
+/// (sloped or level) fitted beyond the step gap, as for a step; the junction where the
+/// columns between change from fitting the one plane to the other (least absolute
+/// misfit); the lip the two planes' offset there. Where the two surfaces only change
+/// slope, the planes cross at the junction and the lip is zero: the slopes' difference
+/// times the junction's uncertainty (a column over √12, the columns' spacing) joins the
+/// fits' standard errors in its uncertainty. `None` without a plane on either side.
+pub fn fit_lip<E: SurfaceEvidence + ?Sized>(
+    env: &E,
+    at: DVec3,
+    dir: DVec2,
+    band_m: f64,
+    buf: &mut Vec<SurfaceColumn>,
+) -> Option<LipFit> {
+    let d = dir.try_normalize()?;
+    if !at.is_finite() || !(band_m > 0.0) {
+        return None;
+    }
+    let cols = columns_across(env, at, d, band_m, buf);
+    let behind = LocalPlane::fit(&side_of(&cols, -REACH_M, -STEP_GAP_M))?;
+    let ahead = LocalPlane::fit(&side_of(&cols, STEP_GAP_M, REACH_M))?;
+    let mut between: Vec<(f64, f64, f64)> =
+        cols.iter().copied().filter(|c| c.0.abs() < STEP_GAP_M).collect();
+    between.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let misfit = |p: &LocalPlane, c: &(f64, f64, f64)| (c.2 - p.z_at(DVec2::new(c.0, c.1))).abs();
+    // Junction after the first k columns between: cost = behind's misfit of those, ahead's
+    // of the rest.
+    let mut cost: f64 = between.iter().map(|c| misfit(&ahead, c)).sum();
+    let (mut best, mut best_k) = (cost, 0);
+    for (k, c) in between.iter().enumerate() {
+        cost += misfit(&behind, c) - misfit(&ahead, c);
+        if cost < best {
+            (best, best_k) = (cost, k + 1);
+        }
+    }
+    let junction_m = match (best_k.checked_sub(1).map(|k| between[k].0), between.get(best_k)) {
+        (Some(a), Some(b)) => 0.5 * (a + b.0),
+        (Some(a), None) => 0.5 * (a + STEP_GAP_M),
+        (None, Some(b)) => 0.5 * (b.0 - STEP_GAP_M),
+        (None, None) => 0.0,
+    };
+    let uv = DVec2::new(junction_m, 0.0);
+    let kink = (ahead.gradient.x - behind.gradient.x).abs() * env.column_size() / 12f64.sqrt();
+    Some(LipFit {
+        offset_m: ahead.z_at(uv) - behind.z_at(uv),
+        uncertainty_m: combine(&[ahead.se_at(uv), behind.se_at(uv), kink, HEIGHT_RESOLUTION_M]),
+        junction_m,
+    })
 }
 
 fn strip_of(v: f64) -> usize {

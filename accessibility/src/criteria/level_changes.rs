@@ -6,7 +6,7 @@
 use glam::{DVec2, DVec3};
 use pointenv::{SurfaceEvidence, WalkSurface};
 
-use super::edges::{fit_edge, EdgeFit};
+use super::edges::{fit_edge, fit_lip, EdgeFit};
 use super::stairs::route_flights;
 use super::Criterion;
 use crate::context::Context;
@@ -357,6 +357,40 @@ impl LevelChanges {
     }
 }
 
+impl LevelChanges {
+    /// The lips at both ends of every run of the model's ramps that the route walks: a
+    /// ramp run must meet its landings without a change of level (ADA 2010 §405.4: "changes
+    /// in level other than the running slope and cross slope are not permitted on ramp
+    /// runs"), which the fits along the route leave to the ramps because a ramp's kink
+    /// with its landing is no step ([`fit_lip`] tells the two apart).
+    fn ramp_lips(
+        &self,
+        ctx: &Context,
+        buf: &mut Vec<pointenv::SurfaceColumn>,
+        out: &mut Vec<Finding>,
+    ) {
+        let used: Vec<u32> = ctx.route_nodes().map(|n| n.region).collect();
+        for ramp in ctx.model.ramps() {
+            for (k, run) in ramp.runs.iter().enumerate() {
+                if !run.regions.iter().chain([&run.region]).any(|r| used.contains(r)) {
+                    continue;
+                }
+                // The band holds the ramp's rise over the fit's reach, with room for noise.
+                let band = run.slope_deg.to_radians().tan() * super::edges::REACH_M + 0.05;
+                for (end, e) in [("foot", &run.low_end), ("head", &run.high_end)] {
+                    let at = (e.a + e.b) * 0.5;
+                    let Some(lip) = fit_lip(ctx.model, at, run.direction, band, buf) else {
+                        continue;
+                    };
+                    let place = at + (run.direction * lip.junction_m).extend(0.0);
+                    let what = format!("ramp {} run {k} {end} lip", ramp.id);
+                    self.judge(ctx, lip.offset_m.abs(), lip.uncertainty_m, place, &what, out);
+                }
+            }
+        }
+    }
+}
+
 impl Criterion for LevelChanges {
     fn name(&self) -> &'static str {
         "level changes"
@@ -399,6 +433,7 @@ impl Criterion for LevelChanges {
             };
             self.judge(ctx, h, u, at, "single step", out);
         }
+        self.ramp_lips(ctx, &mut buf, out);
         let max_step = ctx.graph.params().step_min_m;
         let found = surface_changes(ctx.model, &route_samples(ctx), band(max_step), max_step);
         let l = &ctx.limits().level_change;

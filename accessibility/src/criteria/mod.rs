@@ -18,7 +18,7 @@ mod walk_figures;
 
 pub use body_clearance::{capsules, min_body_clearance, BodyClearance, Capsule};
 pub use clear_width::{narrow_places, passage_widths, ClearWidth, NarrowPlace};
-pub use edges::{fit_edge, EdgeFit, RidgeFit, StepFit, REACH_M};
+pub use edges::{fit_edge, fit_lip, EdgeFit, LipFit, RidgeFit, StepFit, REACH_M};
 pub use level_changes::{
     route_samples, surface_changes, ChangeKind, LevelChanges, RouteSample, RouteSurface,
     SurfaceChange,
