@@ -22,7 +22,7 @@ pub use fk::WorldTransforms;
 /// so that a user need not match its version by hand.
 pub use glam;
 pub use ik::{
-    Anchor, CcdIk, IkGoal, IkOutcome, IkSolution, IkSolver, TwoLinkLegIk, TwoLinkOutcome,
+    Anchor, CcdIk, IkGoal, IkOutcome, IkSolution, IkSolver, LegIk, TwoLinkLegIk, TwoLinkOutcome,
     HIP_SYMMETRY_COUPLING,
 };
 pub use joint::{

@@ -4,12 +4,12 @@
 //! advanced by θ_turn / n_φ a frame, the stance foot rolling over heel and toes, the pelvis
 //! rising and falling on it); the trunk, arms and the swing leg's hip rotation and foot follow
 //! the keyframes from F_s to F_t; the swing hip's flexion and abduction and the swing knee
-//! come from the closed-form leg IK so that the swing ankle reaches f_a^P(φ). Where the
-//! swing toes would then dip below the floor (early swing: the ankle path is linear in φ
-//! while the foot still points down from push-off), the toes extend, then the ankle
-//! dorsiflexes, just enough to keep the toe tip on the floor.
+//! come from the closed-form leg IK (the walker's leg solver) so that the swing ankle
+//! reaches f_a^P(φ). Where the swing toes would then dip below the floor (early swing: the
+//! ankle path is linear in φ while the foot still points down from push-off), the toes
+//! extend, then the ankle dorsiflexes, just enough to keep the toe tip on the floor.
 
-use dhm::{LegDofs, Pose, Side, Skeleton, TwoLinkLegIk, JOINT_DOF_COUNT};
+use dhm::{FootPoint, LegDofs, LegIk, Pose, Side, Skeleton, JOINT_DOF_COUNT};
 
 use crate::curves::{blend_weight, StepCurves};
 use crate::kinematics::{leg_points_of, stance_dofs};
@@ -27,7 +27,7 @@ pub(crate) fn step_frames(
     profile: &GaitProfile,
     swing: Side,
     curves: &StepCurves,
-    solver: &TwoLinkLegIk,
+    solver: &dyn LegIk,
 ) -> Vec<Pose> {
     let stance = swing.opposite();
     let sw = LegDofs::of(swing);
@@ -57,7 +57,8 @@ pub(crate) fn step_frames(
             let dof = dhm::Dof::ALL[c];
             pose.angles[c] = skeleton.limits(dof).clamp(v);
         }
-        solver.solve_ankle_in_pelvis(skeleton, &mut pose, swing, curves.ankle_in_pelvis[i - 1]);
+        let ankle = curves.ankle_in_pelvis[i - 1];
+        solver.solve_in_pelvis(skeleton, &mut pose, swing, FootPoint::Ankle, ankle);
         if let (Some(p1), true) = (curves.landing_pitch, i < FRAMES_PER_STEP) {
             level_foot_over_stair(skeleton, &mut pose, swing, phase, p1);
         }

@@ -16,8 +16,7 @@
 //! misses d_h.
 
 use dhm::{
-    Anchor, CcdIk, FootPoint, IkGoal, IkSolver, JointLimits, LegDofs, Pose, Side, Skeleton,
-    TwoLinkLegIk,
+    Anchor, CcdIk, FootPoint, IkGoal, IkSolver, JointLimits, LegDofs, LegIk, Pose, Side, Skeleton,
 };
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -41,8 +40,9 @@ pub const KNEE_SLACK: f64 = 20.0 * std::f64::consts::PI / 180.0;
 /// A CCD result this close to the target is finished with the closed-form leg IK, m.
 pub const FINISH_RADIUS: f64 = 0.02;
 
-/// The CCD solver of B3: 5 mm (d_h), symmetric hips, the stance toe tip planted, hip and knee
-/// only (the swing ankle keeps the keyframe's angle, so the heel, not the toes, lands).
+/// The CCD solver of B3 (the walker's default posture solver): 5 mm (d_h), symmetric hips,
+/// the stance toe tip planted, hip and knee only (the swing ankle keeps the keyframe's angle,
+/// so the heel, not the toes, lands).
 pub fn method_solver(tolerance: f64) -> CcdIk {
     CcdIk {
         tolerance,
@@ -51,6 +51,18 @@ pub fn method_solver(tolerance: f64) -> CcdIk {
         include_ankle: false,
         ..CcdIk::default()
     }
+}
+
+/// The solvers B3 uses and the tolerance d_h it solves to (the walker's, see
+/// [`crate::Walker::with_posture_solver`]).
+#[derive(Clone, Copy)]
+pub(crate) struct PostureIk<'a> {
+    /// The whole-body solve (default: [`method_solver`]).
+    pub solver: &'a dyn IkSolver,
+    /// The closed-form finish on the swing leg alone (default: `TwoLinkLegIk`).
+    pub leg: &'a dyn LegIk,
+    /// d_h, m: given to `solver` and judging the result.
+    pub tolerance: f64,
 }
 
 /// What B3 must know about the ground of a step beyond the heel target.
@@ -127,7 +139,7 @@ pub(crate) fn keyframe_on_stance(
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn target_posture(
     skeleton: &Skeleton,
-    solver: &CcdIk,
+    ik: &PostureIk,
     key: &Keyframe,
     heading: f64,
     turn: f64,
@@ -166,9 +178,9 @@ pub(crate) fn target_posture(
     // when it falls short, the stance knee takes part too, a coordinate step at a time
     // (CCD over the lower limbs: the stance knee, then the symmetric hips and swing knee).
     let knee = LegDofs::of(stance).knee_flexion;
-    let mut best = solve_from(skeleton, solver, &goal, pose, hints.min_pitch, &mut iterations)?;
+    let mut best = solve_from(skeleton, ik, &goal, pose, hints.min_pitch, &mut iterations)?;
     for &delta in hints.stance_knee_steps {
-        if best.1 < solver.tolerance {
+        if best.1 < ik.tolerance {
             break;
         }
         let mut start = pose;
@@ -178,14 +190,13 @@ pub(crate) fn target_posture(
         }
         start.set_angle(knee, k);
         place_stance(skeleton, &mut start, stance, 1.0, contact);
-        let candidate =
-            solve_from(skeleton, solver, &goal, start, hints.min_pitch, &mut iterations)?;
+        let candidate = solve_from(skeleton, ik, &goal, start, hints.min_pitch, &mut iterations)?;
         if candidate.1 < best.1 {
             best = candidate;
         }
     }
     let (pose, error) = best;
-    Ok(TargetPosture { pose, error, converged: error < solver.tolerance, iterations })
+    Ok(TargetPosture { pose, error, converged: error < ik.tolerance, iterations })
 }
 
 /// Stance-knee changes B3 tries, in order, when the swing leg alone misses, degrees: both
@@ -206,7 +217,7 @@ const STANCE_KNEE_STEPS: [f64; 8] = [5.0, -5.0, 10.0, -10.0, 15.0, 20.0, -15.0, 
 /// the pose and its heel error.
 fn solve_from(
     skeleton: &Skeleton,
-    solver: &CcdIk,
+    ik: &PostureIk,
     goal: &IkGoal,
     start: Pose,
     min_pitch: f64,
@@ -217,10 +228,10 @@ fn solve_from(
     let mut best = (start, heel_error(&start));
     let mut current = start;
     for _ in 0..6 {
-        if best.1 < solver.tolerance {
+        if best.1 < ik.tolerance {
             break;
         }
-        let sol = solver.solve(skeleton, &current, goal)?;
+        let sol = ik.solver.solve_within(skeleton, &current, goal, ik.tolerance)?;
         *iterations += sol.outcome.iterations;
         let mut p = sol.pose;
         let changed = keep_toes_up(skeleton, &mut p, swing, min_pitch);
@@ -233,8 +244,8 @@ fn solve_from(
         }
         current = p;
     }
-    if best.1 >= solver.tolerance && best.1 < FINISH_RADIUS {
-        let p = finish(skeleton, best.0, swing, goal.target, min_pitch);
+    if best.1 >= ik.tolerance && best.1 < FINISH_RADIUS {
+        let p = finish(skeleton, ik.leg, best.0, swing, goal.target, min_pitch);
         let e = heel_error(&p);
         if e < best.1 {
             best = (p, e);
@@ -253,11 +264,17 @@ const FINISH_SOLVES: usize = 4;
 /// that stopped there was thrown away, the CCD result kept 5.1 mm off): they are then raised
 /// and the leg solved again, as the foot's pitch follows the leg's angles. Ends with the
 /// toes levelled as the CCD loop's are, to `keep_toes_up`'s first order (µrad short).
-fn finish(skeleton: &Skeleton, mut pose: Pose, swing: Side, target: DVec3, min_pitch: f64) -> Pose {
+fn finish(
+    skeleton: &Skeleton,
+    leg: &dyn LegIk,
+    mut pose: Pose,
+    swing: Side,
+    target: DVec3,
+    min_pitch: f64,
+) -> Pose {
     let local = pose.root_frame().inverse().transform_point3(target);
-    let ik = TwoLinkLegIk::default();
     for _ in 0..FINISH_SOLVES {
-        ik.solve_in_pelvis(skeleton, &mut pose, swing, FootPoint::Heel, local);
+        leg.solve_in_pelvis(skeleton, &mut pose, swing, FootPoint::Heel, local);
         if !keep_toes_up(skeleton, &mut pose, swing, min_pitch) {
             break;
         }

@@ -4,7 +4,8 @@
 //! angles) lands the lead foot with the pelvis crouched: the swing knee folds, the ankle
 //! meets its dorsiflexion limit and the foot comes down toes first into the tread; finding a
 //! better crouch took a dozen full CCD solves. Here the pelvis height is chosen first and
-//! both legs are then solved in closed form ([`TwoLinkLegIk`]):
+//! both legs are then solved in closed form (the walker's leg solver, [`dhm::LegIk`];
+//! by default [`dhm::TwoLinkLegIk`]):
 //!
 //! 1. F_{r,l}(φ = 1) turned to the heading, the stance foot planted (its toe on the contact),
 //!    the swing foot level ([`LANDING_PITCH`]: stair landings are flat-foot or forefoot, not
@@ -23,7 +24,7 @@
 //! The method's symmetric-hips constraint is dropped here: stair gait is not symmetric (the
 //! lead hip flexes ≈ 60° going up while the trailing hip extends).
 
-use dhm::{FootPoint, Joint, LegDofs, Pose, Side, Skeleton, TwoLinkLegIk};
+use dhm::{FootPoint, Joint, LegDofs, LegIk, Pose, Side, Skeleton};
 use glam::{DVec2, DVec3};
 
 use crate::kinematics::{leg_points_of, place_stance, StanceContact};
@@ -54,6 +55,7 @@ const ALTERNATIONS: usize = 3;
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn stair_posture(
     skeleton: &Skeleton,
+    leg: &dyn LegIk,
     key: &Keyframe,
     heading: f64,
     turn: f64,
@@ -85,7 +87,9 @@ pub(crate) fn stair_posture(
     for k in 0..SHIFT_TRIES {
         let mut p = pose;
         p.root_position -= (k as f64 * SHIFT_STEP * v).extend(0.0);
-        let Some(t) = legs_at(skeleton, p, swing, contact, target, tolerance) else { continue };
+        let Some(t) = legs_at(skeleton, leg, p, swing, contact, target, tolerance) else {
+            continue;
+        };
         let miss = (LANDING_PITCH - leg_points_of(skeleton, &t.pose, swing).pitch()).max(0.0);
         let better = best.as_ref().is_none_or(|(b, m)| {
             (t.converged && !b.converged) || (t.converged == b.converged && miss < *m)
@@ -104,6 +108,7 @@ pub(crate) fn stair_posture(
 /// solved in closed form (module docs, steps 2b and 3); `None` if a leg cannot reach.
 fn legs_at(
     skeleton: &Skeleton,
+    ik: &dyn LegIk,
     mut pose: Pose,
     swing: Side,
     contact: &StanceContact,
@@ -130,7 +135,6 @@ fn legs_at(
     }
     pose.root_position.z = z;
     // 3. both legs in closed form
-    let ik = TwoLinkLegIk::default();
     for _ in 0..ALTERNATIONS {
         let local = pose.root_frame().inverse().transform_point3(contact.toe);
         ik.solve_in_pelvis(skeleton, &mut pose, stance, FootPoint::ToeTip, local);

@@ -2,9 +2,10 @@
 //! S^0.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::time::Instant;
 
-use dhm::{Body, CcdIk, FootPoint, Motion, Pose, Side, TwoLinkLegIk};
+use dhm::{Body, CcdIk, FootPoint, IkGoal, IkSolver, LegIk, Motion, Pose, Side, TwoLinkLegIk};
 use glam::{DVec2, DVec3};
 use pointenv::{RegionId, WalkSurface};
 use serde::{Deserialize, Serialize};
@@ -17,7 +18,7 @@ use crate::footing::{self, fitting_heel, sole_count, Footing, Sole, FOOT_BREADTH
 use crate::kinematics::{flat_foot_length, toe_contact_on_slope};
 use crate::kinematics::{leg_points_of, StanceContact};
 use crate::motion::step_frames;
-use crate::posture::{method_solver, target_posture, TargetPosture};
+use crate::posture::{method_solver, target_posture, PostureIk, TargetPosture};
 use crate::posture::{PostureHints, STAIR_KNEE_SLACK, STAIR_STANCE_KNEE_STEPS};
 use crate::profile::{GaitProfile, FRAMES_PER_STEP};
 use crate::source::{GaitSource, Speed};
@@ -562,7 +563,12 @@ impl Walk {
     }
 }
 
-/// The digital human walking: a body, its gait profile at one speed, and the solvers.
+/// The digital human walking: a body, its gait profile at one speed, and the IK solvers.
+///
+/// The solvers are the method's by default and each can be swapped for a tool's own
+/// ([`with_posture_solver`](Self::with_posture_solver),
+/// [`with_start_solver`](Self::with_start_solver), [`with_leg_solver`](Self::with_leg_solver));
+/// the traits' docs ([`IkSolver`], [`LegIk`]) say what the walker relies on.
 ///
 /// ```
 /// use gait::{Walker, Speed, WalkOptions};
@@ -593,11 +599,26 @@ impl Walk {
 /// assert_eq!(walk.motion.poses.len(), 1 + 100 * walk.steps.len());
 /// # Ok::<(), gait::Error>(())
 /// ```
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct Walker {
     body: Body,
     profile: GaitProfile,
-    two_link: TwoLinkLegIk,
+    /// B3's whole-body solve.
+    posture_solver: Arc<dyn IkSolver + Send + Sync>,
+    /// The start's trailing toe put on the floor.
+    start_solver: Arc<dyn IkSolver + Send + Sync>,
+    /// Every closed-form leg solve: B5's frames, B3's finish, the stair posture.
+    leg_solver: Arc<dyn LegIk + Send + Sync>,
+}
+
+impl std::fmt::Debug for Walker {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // (the solvers are trait objects, without `Debug`)
+        f.debug_struct("Walker")
+            .field("body", &self.body)
+            .field("profile", &self.profile)
+            .finish_non_exhaustive()
+    }
 }
 
 impl Walker {
@@ -607,7 +628,43 @@ impl Walker {
     /// The source's errors; [`Error::DegenerateGait`].
     pub fn new(body: Body, source: &dyn GaitSource, speed: Speed) -> Result<Walker> {
         let profile = GaitProfile::new(body.skeleton(), source, speed)?;
-        Ok(Walker { body, profile, two_link: TwoLinkLegIk::default() })
+        Ok(Walker {
+            body,
+            profile,
+            // (its tolerance is replaced by the walk's `heel_tolerance` at every solve)
+            posture_solver: Arc::new(method_solver(WalkOptions::default().heel_tolerance)),
+            start_solver: Arc::new(CcdIk::default()),
+            leg_solver: Arc::new(TwoLinkLegIk::default()),
+        })
+    }
+
+    /// This walker with `solver` for B3's target posture F_t: the swing heel onto x_ht
+    /// from the keyframe posture, by [`IkSolver::solve_within`] to the walk's
+    /// [`WalkOptions::heel_tolerance`] d_h, a few solves per try (stance-knee trials,
+    /// toes levelled between solves). The walker keeps the returned pose and judges it by
+    /// its own forward kinematics; what else moves is the solver's business (the default,
+    /// [`method_solver`], keeps the hips symmetric and the stance toe planted, the pelvis
+    /// moving). Over a riser the walker sets F_t in closed form first (the leg solver) and
+    /// calls this solver only when that misses.
+    pub fn with_posture_solver(mut self, solver: impl IkSolver + Send + Sync + 'static) -> Walker {
+        self.posture_solver = Arc::new(solver);
+        self
+    }
+
+    /// This walker with `solver` for the start of a walk: the first swing leg's toe tip onto
+    /// the floor (within the solver's own tolerance), the pelvis fixed (default:
+    /// [`CcdIk::default`]).
+    pub fn with_start_solver(mut self, solver: impl IkSolver + Send + Sync + 'static) -> Walker {
+        self.start_solver = Arc::new(solver);
+        self
+    }
+
+    /// This walker with `solver` for every closed-form leg solve, in the pelvis frame: the
+    /// swing ankle onto its path in each of a step's 100 frames (B5), B3's finish of a solve
+    /// within 2 cm, and both legs of the stair posture (default: [`TwoLinkLegIk`]).
+    pub fn with_leg_solver(mut self, solver: impl LegIk + Send + Sync + 'static) -> Walker {
+        self.leg_solver = Arc::new(solver);
+        self
     }
 
     /// A walker with the bundled keyframe database's default subject.
@@ -626,11 +683,6 @@ impl Walker {
     /// The gait profile (stride, step duration, keyframes).
     pub fn profile(&self) -> &GaitProfile {
         &self.profile
-    }
-
-    /// The B3 solver for these options.
-    pub fn solver(&self, options: &WalkOptions) -> CcdIk {
-        method_solver(options.heel_tolerance)
     }
 
     /// The state at the start of a walk: the keyframe F_{first_swing}(0) facing `heading`
@@ -668,14 +720,8 @@ impl Walker {
         if let Some(floor) = surface.support(toe.truncate(), support.z, options.max_step_height) {
             if (toe.z - floor.z).abs() > 1e-3 {
                 let target = DVec3::new(toe.x, toe.y, floor.z);
-                let sol = CcdIk::default().solve_leg(
-                    sk,
-                    &pose,
-                    first_swing,
-                    FootPoint::ToeTip,
-                    target,
-                )?;
-                pose = sol.pose;
+                let goal = IkGoal { side: first_swing, effector: FootPoint::ToeTip, target };
+                pose = self.start_solver.solve(sk, &pose, &goal)?.pose;
             }
         }
         let stance_heel = leg_points_of(sk, &pose, stance).heel;
@@ -1012,16 +1058,32 @@ impl Walker {
         // Over a riser the pelvis height is set first and the legs solved in closed form
         // (module `stair_posture`); the CCD search stays as the fallback.
         let direct = search.stair.and_then(|_| {
-            let tol = options.heel_tolerance;
-            stair_posture(sk, key, search.heading, search.turn, swing, &contact, yaw, target, tol)
+            let (leg, tol) = (&*self.leg_solver, options.heel_tolerance);
+            stair_posture(
+                sk,
+                leg,
+                key,
+                search.heading,
+                search.turn,
+                swing,
+                &contact,
+                yaw,
+                target,
+                tol,
+            )
         });
         if let Some(posture) = direct.filter(|p| p.converged) {
             let contact = contact.with_toe_bias_for(sk, &posture.pose, stance);
             return Ok((posture, contact));
         }
+        let ik = PostureIk {
+            solver: &*self.posture_solver,
+            leg: &*self.leg_solver,
+            tolerance: options.heel_tolerance,
+        };
         let posture = target_posture(
             sk,
-            &self.solver(options),
+            &ik,
             key,
             search.heading,
             search.turn,
@@ -1399,7 +1461,7 @@ impl Walker {
             let curves = step_curves(&input)?;
             timings.b4 += t.elapsed().as_secs_f64();
             let t = Instant::now();
-            let frames = step_frames(sk, &self.profile, sw, &curves, &self.two_link);
+            let frames = step_frames(sk, &self.profile, sw, &curves, &*self.leg_solver);
             let exact = ground.is_some();
             let (from, to) = if exact { STAIR_CLEARANCE_FRAMES } else { LEVEL_CLEARANCE_FRAMES };
             let toes =

@@ -492,6 +492,17 @@ impl IkSolver for CcdIk {
     fn solve(&self, skeleton: &Skeleton, start: &Pose, goal: &IkGoal) -> Result<IkSolution> {
         self.solve_leg(skeleton, start, goal.side, goal.effector, goal.target)
     }
+
+    /// Solves as this solver with its `tolerance` replaced by `tolerance`.
+    fn solve_within(
+        &self,
+        skeleton: &Skeleton,
+        start: &Pose,
+        goal: &IkGoal,
+        tolerance: f64,
+    ) -> Result<IkSolution> {
+        CcdIk { tolerance, ..*self }.solve(skeleton, start, goal)
+    }
 }
 
 /// A point `p` rotated by `sign × Δ` about the axis through `pivot` is

@@ -1,7 +1,9 @@
-//! Inverse kinematics of a leg behind one trait, [`IkSolver`], with two implementations:
-//! [`CcdIk`] (cyclic coordinate descent over hip 3 + knee + ankle 2, joint limits, optional
-//! hip symmetry, the method's solver) and [`TwoLinkLegIk`] (closed-form hip + knee, the
-//! per-frame swing-leg solver).
+//! Inverse kinematics of a leg behind two traits: [`IkSolver`] (a world-frame goal, from a
+//! start pose to a solved one) and [`LegIk`] (one leg set in place in the pelvis frame, for
+//! callers that solve a leg every frame). Two implementations: [`CcdIk`] (cyclic coordinate
+//! descent over hip 3 + knee + ankle 2, joint limits, optional hip symmetry, the method's
+//! solver; [`IkSolver`] only) and [`TwoLinkLegIk`] (closed-form hip + knee, the per-frame
+//! swing-leg solver; both traits).
 
 mod ccd;
 mod two_link;
@@ -69,6 +71,20 @@ pub struct IkSolution {
 /// A leg inverse-kinematics solver. Implementations never return NaN angles and keep every
 /// DOF they change within the skeleton's limits; an unreachable target gives the closest
 /// reach they find, with `converged == false`.
+///
+/// What callers rely on (the walker of the `gait` crate takes its whole-body posture through
+/// this trait, so a tool can plug in its own solver):
+///
+/// * Units: metres and radians; the goal's target is in the world frame.
+/// * `outcome.error` is honest: the distance from the goal's effector, by forward kinematics
+///   of the returned pose, to the target; `outcome.converged` is `error < tolerance` (the
+///   solver's own, or the one given to [`solve_within`](Self::solve_within)). A caller may
+///   take the pose whatever `converged` says, so it must be the best reach found.
+/// * What else moves (the other leg, the pelvis) is the solver's configuration, e.g.
+///   [`CcdIk::hip_symmetry`] and [`CcdIk::anchor`].
+/// * The same input gives the same output (the walker's walks are reproducible).
+/// * A walker shared between threads needs its solvers `Send + Sync`; the walker asks for
+///   both when one is plugged in.
 pub trait IkSolver {
     /// Solves `goal` starting from `start`.
     ///
@@ -92,6 +108,67 @@ pub trait IkSolver {
     /// # Ok::<(), dhm::Error>(())
     /// ```
     fn solve(&self, skeleton: &Skeleton, start: &Pose, goal: &IkGoal) -> Result<IkSolution>;
+
+    /// As [`solve`](Self::solve), to within `tolerance` m of the target instead of the
+    /// solver's own tolerance: a solver that stops early should stop there, and `converged`
+    /// means `error < tolerance`. The walker gives its heel tolerance d_h (5 mm, SPEC B3)
+    /// this way. The default solves with the solver's own tolerance and judges `converged`
+    /// against `tolerance`; [`CcdIk`] and [`TwoLinkLegIk`] solve to `tolerance` itself.
+    ///
+    /// # Errors
+    /// As [`solve`](Self::solve); [`Error::InvalidParameter`] for a tolerance that is not
+    /// positive and finite.
+    fn solve_within(
+        &self,
+        skeleton: &Skeleton,
+        start: &Pose,
+        goal: &IkGoal,
+        tolerance: f64,
+    ) -> Result<IkSolution> {
+        check_parameters(tolerance, 1)?;
+        let mut sol = self.solve(skeleton, start, goal)?;
+        sol.outcome.converged = sol.outcome.error < tolerance;
+        Ok(sol)
+    }
+}
+
+/// A leg solver in the pelvis frame: sets one leg's angles in place so that a foot point
+/// reaches a target given relative to the pelvis, every other angle and the root untouched.
+/// For callers that solve a leg many times a step (the `gait` walker: each of a step's 100
+/// frames, and the closed-form parts of its target posture), so it takes no start pose to
+/// copy, checks nothing and allocates nothing.
+///
+/// What callers rely on: metres; the target in the pelvis frame of `pose` (origin at the
+/// hip-joint-centre midpoint, X forward, Y left, Z up); only the `side` leg's DOFs change,
+/// within the skeleton's limits and never to NaN; a target out of reach gives the closest
+/// reach, not an error; a non-finite target leaves the pose unchanged (infinite error); the
+/// outcome's `error` is the distance the point is left from the target. `Send + Sync` as for
+/// [`IkSolver`].
+///
+/// ```
+/// use dhm::{Body, FootPoint, LegIk, Sex, Side, TwoLinkLegIk};
+/// let body = Body::new(1.7, Sex::Male, None)?;
+/// let s = body.skeleton();
+/// let mut pose = s.rest_pose();
+/// let hip = s.offset(dhm::Joint::LeftHip);
+/// let target = hip + glam::DVec3::new(0.1, 0.0, -0.8);
+/// let solver: &dyn LegIk = &TwoLinkLegIk::default();
+/// let out = solver.solve_in_pelvis(s, &mut pose, Side::Left, FootPoint::Ankle, target);
+/// assert!(out.converged && out.error < 1e-9);
+/// # Ok::<(), dhm::Error>(())
+/// ```
+pub trait LegIk {
+    /// Sets the `side` leg's DOFs of `pose` so that its `point` reaches `target` (pelvis
+    /// frame, m); the outcome says how close it came (`converged`: within the solver's
+    /// tolerance).
+    fn solve_in_pelvis(
+        &self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        side: Side,
+        point: FootPoint,
+        target: DVec3,
+    ) -> IkOutcome;
 }
 
 pub(crate) fn check_inputs(start: &Pose, target: DVec3) -> Result<()> {

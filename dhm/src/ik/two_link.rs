@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
-use super::{check_inputs, check_parameters, IkGoal, IkOutcome, IkSolution, IkSolver};
+use super::{check_inputs, check_parameters, IkGoal, IkOutcome, IkSolution, IkSolver, LegIk};
 use crate::error::Result;
 use crate::fk::{rotate_by, rotate_joint, LegChain};
 use crate::joint::{Joint, JointLimits, LegDofs, Side};
@@ -377,5 +377,31 @@ impl IkSolver for TwoLinkLegIk {
             pose,
             outcome: IkOutcome { converged: error < self.tolerance, error, iterations: 1 },
         })
+    }
+
+    /// Solves as this solver with its `tolerance` replaced by `tolerance`.
+    fn solve_within(
+        &self,
+        skeleton: &Skeleton,
+        start: &Pose,
+        goal: &IkGoal,
+        tolerance: f64,
+    ) -> Result<IkSolution> {
+        TwoLinkLegIk { tolerance }.solve(skeleton, start, goal)
+    }
+}
+
+impl LegIk for TwoLinkLegIk {
+    /// [`TwoLinkLegIk::solve_in_pelvis`]; `converged` is `reachable`, `iterations` 1.
+    fn solve_in_pelvis(
+        &self,
+        skeleton: &Skeleton,
+        pose: &mut Pose,
+        side: Side,
+        point: FootPoint,
+        target: DVec3,
+    ) -> IkOutcome {
+        let out = TwoLinkLegIk::solve_in_pelvis(self, skeleton, pose, side, point, target);
+        IkOutcome { converged: out.reachable, error: out.error, iterations: 1 }
     }
 }
