@@ -9,58 +9,10 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use dhm::{Body, Sex, Side};
-use gait::testing::{PlanSurface, ProfileSurface, StairShape, Turn};
+use gait::testing::{GridFloor, PlanSurface, ProfileSurface, StairShape, Turn};
 use gait::{MostPoints, StepOutcome, WalkOptions, WalkState, Walker};
-use glam::{DVec2, DVec3};
-use pointenv::{
-    Cylinder, EnvironmentBuilder, PointCloud, RegionHit, Support, SurfaceSample, WalkSurface,
-};
-
-/// An endless floor of points every 2 cm at z = 0, queried exactly.
-struct GridFloor;
-
-impl WalkSurface for GridFloor {
-    fn regions_in_cylinder(&self, c: &Cylinder) -> Vec<RegionHit> {
-        if c.z_min > 0.0 || c.z_max < 0.0 {
-            return vec![];
-        }
-        let s = 0.02;
-        let (i0, i1) = (
-            ((c.centre.x - c.radius) / s).floor() as i64,
-            ((c.centre.x + c.radius) / s).ceil() as i64,
-        );
-        let (j0, j1) = (
-            ((c.centre.y - c.radius) / s).floor() as i64,
-            ((c.centre.y + c.radius) / s).ceil() as i64,
-        );
-        let (mut n, mut sum) = (0usize, DVec2::ZERO);
-        for i in i0..=i1 {
-            for j in j0..=j1 {
-                let p = DVec2::new(i as f64 * s, j as f64 * s);
-                if p.distance_squared(c.centre) <= c.radius * c.radius {
-                    n += 1;
-                    sum += p;
-                }
-            }
-        }
-        if n == 0 {
-            return vec![];
-        }
-        vec![RegionHit { region: 0, count: n, centroid: (sum / n as f64).extend(0.0) }]
-    }
-    fn support(&self, _: DVec2, _: f64, _: f64) -> Option<Support> {
-        Some(Support { z: 0.0, region: 0, bridged: false })
-    }
-    fn support_below(&self, p: DVec3, t: f64) -> Option<Support> {
-        self.support(p.truncate(), p.z, t)
-    }
-    fn region_count(&self) -> usize {
-        1
-    }
-    fn surface_samples(&self, _: f64) -> Vec<SurfaceSample> {
-        vec![]
-    }
-}
+use glam::DVec3;
+use pointenv::{EnvironmentBuilder, PointCloud, WalkSurface};
 
 /// A walker after a few straight steps along +X, and the state it is in.
 fn steady(walker: &Walker, surface: &dyn WalkSurface, opts: &WalkOptions) -> WalkState {
@@ -91,7 +43,9 @@ fn bench(c: &mut Criterion) {
     let model =
         EnvironmentBuilder::default().build(&PointCloud::from_positions(pts)).expect("model");
 
-    let surfaces: [(&str, &dyn WalkSurface); 2] = [("grid", &GridFloor), ("model", &model)];
+    // an endless floor of points every 2 cm at z = 0, queried exactly
+    let grid = GridFloor::open(0.0);
+    let surfaces: [(&str, &dyn WalkSurface); 2] = [("grid", &grid), ("model", &model)];
     for (name, surface) in surfaces {
         let state = steady(&walker, surface, &opts);
         let ahead = state.pose.root_position + DVec3::new(3.0, 0.0, 0.0);

@@ -7,12 +7,10 @@
 //! printed (`cargo test -p gait --test gait_fidelity -- --nocapture`; with `FIDELITY_DUMP=1`
 //! also both curves at every 2 %) and bounded; they are quoted in `gait/README.md`.
 
-mod common;
-
-use common::GridFloor;
 use dhm::{AgeGroup, Body, Joint, Sex, Side, WorldTransforms};
 use gait::convert::{pace_of, sagittal_reference, SagittalReference, POPULATIONS};
 use gait::spatiotemporal::{parse, select, Pace};
+use gait::testing::GridFloor;
 use gait::{KeyframeDatabase, Speed, SwingPath, WalkOptions, Walker};
 use glam::DVec3;
 

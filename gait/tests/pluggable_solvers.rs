@@ -3,17 +3,15 @@
 //! the level and up a stair, where the leg solver sets the stair posture), and the walk is
 //! the default walker's, frame for frame; solvers that never reach stop the walk.
 
-mod common;
-
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
-use common::GridFloor;
 use dhm::{
     Body, CcdIk, FootPoint, IkGoal, IkOutcome, IkSolution, IkSolver, LegIk, Pose, Sex, Side,
     Skeleton, TwoLinkLegIk,
 };
 use gait::posture::method_solver;
+use gait::testing::GridFloor;
 use gait::testing::ProfileSurface;
 use gait::{StopReason, Walk, WalkOptions, Walker};
 use glam::DVec3;

@@ -9,8 +9,7 @@ use glam::DVec3;
 use proptest::prelude::*;
 use std::sync::OnceLock;
 
-mod common;
-use common::GridFloor;
+use gait::testing::GridFloor;
 
 fn setup() -> &'static (Walker, WalkState) {
     static S: OnceLock<(Walker, WalkState)> = OnceLock::new();

@@ -3,10 +3,8 @@
 //! target, a turn never exceeds θ_turn^max, a gap stops the walker with a reason, and bad
 //! input gives typed errors.
 
-mod common;
-
-use common::GridFloor;
 use dhm::{Body, Sex, Side};
+use gait::testing::GridFloor;
 use gait::{Error, MostPoints, Speed, StopReason, WalkOptions, Walker};
 use glam::{DVec2, DVec3};
 use pointenv::{EnvironmentBuilder, PointCloud, WalkSurface};

@@ -1,7 +1,8 @@
-//! Exact analytic walk surfaces for tests, benches and examples: a floor, a straight stair
-//! and a ramp running along +X, described by their height profile z(x) ([`ProfileSurface`]),
-//! and stairs in plan, straight, L, U and winder ([`PlanSurface`]), sampled as a scanner
-//! would see them (points on a 2 cm lattice), implementing [`pointenv::WalkSurface`] exactly.
+//! Exact analytic walk surfaces for tests, benches and examples: a level floor with holes
+//! ([`GridFloor`]), a floor, a straight stair and a ramp running along +X, described by
+//! their height profile z(x) ([`ProfileSurface`]), and stairs in plan, straight, L, U and
+//! winder ([`PlanSurface`]), sampled as a scanner would see them (points on a 2 cm lattice),
+//! implementing [`pointenv::WalkSurface`] exactly.
 //!
 //! ```
 //! use gait::testing::ProfileSurface;
@@ -13,8 +14,10 @@
 //! assert_eq!(stair.nosings().len(), 5);
 //! ```
 
+mod grid;
 mod plan;
 
+pub use grid::GridFloor;
 pub use plan::{PlanSurface, StairShape, Tread, Turn};
 
 use glam::{DVec2, DVec3};
@@ -129,6 +132,12 @@ impl ProfileSurface {
     }
 }
 
+/// The lattice indices (points `k × spacing`) a disc of `radius` about `centre` can cover
+/// along one axis: every lattice surface here samples its points the same way.
+fn lattice_span(centre: f64, radius: f64, spacing: f64) -> std::ops::RangeInclusive<i64> {
+    ((centre - radius) / spacing).floor() as i64..=((centre + radius) / spacing).ceil() as i64
+}
+
 /// Region hits from per-region (count, sum of points), the region's index its id: the
 /// regions with points, most points first (as `WalkSurface::regions_in_cylinder` orders).
 fn region_hits(acc: Vec<(usize, DVec3)>) -> Vec<RegionHit> {
@@ -152,23 +161,15 @@ impl WalkSurface for ProfileSurface {
             return vec![];
         }
         let s = self.spacing;
-        let (i0, i1) = (
-            ((c.centre.x - c.radius) / s).floor() as i64,
-            ((c.centre.x + c.radius) / s).ceil() as i64,
-        );
-        let (j0, j1) = (
-            ((c.centre.y - c.radius) / s).floor() as i64,
-            ((c.centre.y + c.radius) / s).ceil() as i64,
-        );
         let mut acc: Vec<(usize, DVec3)> = vec![(0, DVec3::ZERO); self.pieces.len()];
-        for i in i0..=i1 {
+        for i in lattice_span(c.centre.x, c.radius, s) {
             let x = i as f64 * s;
             let Some((k, piece)) = self.piece_at(x) else { continue };
             let z = piece.z_at(x);
             if z < c.z_min || z > c.z_max {
                 continue;
             }
-            for j in j0..=j1 {
+            for j in lattice_span(c.centre.y, c.radius, s) {
                 let p = DVec2::new(x, j as f64 * s);
                 if p.distance_squared(c.centre) <= c.radius * c.radius && self.inside(p) {
                     acc[k].0 += 1;

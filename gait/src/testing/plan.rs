@@ -17,7 +17,7 @@
 use glam::{DVec2, DVec3};
 use pointenv::{Cylinder, RegionHit, RegionId, Support, SurfaceSample, WalkSurface};
 
-use super::region_hits;
+use super::{lattice_span, region_hits};
 
 /// Depth of the floor before the first riser and after the last (m).
 const RUN_OUT: f64 = 3.0;
@@ -267,11 +267,9 @@ impl WalkSurface for PlanSurface {
             return vec![];
         }
         let s = self.spacing;
-        let range =
-            |v: f64| ((v - c.radius) / s).floor() as i64..=((v + c.radius) / s).ceil() as i64;
         let mut acc: Vec<(usize, DVec3)> = vec![(0, DVec3::ZERO); self.treads.len()];
-        for i in range(c.centre.x) {
-            for j in range(c.centre.y) {
+        for i in lattice_span(c.centre.x, c.radius, s) {
+            for j in lattice_span(c.centre.y, c.radius, s) {
                 let p = DVec2::new(i as f64 * s, j as f64 * s);
                 if p.distance_squared(c.centre) > c.radius * c.radius {
                     continue;

@@ -1,21 +1,27 @@
-//! Test surfaces: a floor of points on a 2 cm grid, with optional holes, implementing
-//! `pointenv::WalkSurface` exactly.
-#![allow(dead_code)]
+//! A level floor of points on a lattice, with optional holes: the stand-in for a scanned
+//! floor in gait's tests and benches.
 
 use glam::{DVec2, DVec3};
 use pointenv::{Cylinder, RegionHit, Support, SurfaceSample, WalkSurface};
 
+use super::lattice_span;
+
 /// A level floor at `z` sampled every `spacing` metres inside `bounds`, minus `holes`
 /// (axis-aligned rectangles, min and max corners).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct GridFloor {
+    /// Height, m.
     pub z: f64,
+    /// Lattice spacing, m (2 cm: the scans' voxel size).
     pub spacing: f64,
+    /// Min and max corners of the sampled area, m.
     pub bounds: (DVec2, DVec2),
+    /// Rectangles without points (min and max corners, open), m.
     pub holes: Vec<(DVec2, DVec2)>,
 }
 
 impl GridFloor {
+    /// A floor at `z` without holes, 20 km across (endless for a walk), on a 2 cm lattice.
     pub fn open(z: f64) -> GridFloor {
         GridFloor {
             z,
@@ -25,6 +31,7 @@ impl GridFloor {
         }
     }
 
+    /// Whether the floor has a point at (or, between lattice points, under) `p`.
     pub fn has_point(&self, p: DVec2) -> bool {
         let (lo, hi) = self.bounds;
         p.x >= lo.x
@@ -41,18 +48,10 @@ impl WalkSurface for GridFloor {
             return vec![];
         }
         let s = self.spacing;
-        let (i0, i1) = (
-            ((c.centre.x - c.radius) / s).floor() as i64,
-            ((c.centre.x + c.radius) / s).ceil() as i64,
-        );
-        let (j0, j1) = (
-            ((c.centre.y - c.radius) / s).floor() as i64,
-            ((c.centre.y + c.radius) / s).ceil() as i64,
-        );
         let mut n = 0usize;
         let mut sum = DVec2::ZERO;
-        for i in i0..=i1 {
-            for j in j0..=j1 {
+        for i in lattice_span(c.centre.x, c.radius, s) {
+            for j in lattice_span(c.centre.y, c.radius, s) {
                 let p = DVec2::new(i as f64 * s, j as f64 * s);
                 if p.distance_squared(c.centre) <= c.radius * c.radius && self.has_point(p) {
                     n += 1;
