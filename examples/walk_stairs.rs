@@ -65,7 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 2. The route graph, with the stairs the model found.
     let t = Instant::now();
     let params = GraphParams::for_environment(model.params());
-    let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs())?;
+    let graph = RouteGraph::build(&model, &params)?;
     println!("route graph in {:.2} s", t.elapsed().as_secs_f64());
     let place = |name: &str| {
         truth

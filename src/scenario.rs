@@ -115,7 +115,7 @@ impl Building {
         progress(Progress::Stage("graph"));
         let t = Instant::now();
         let params = GraphParams::for_environment(model.params());
-        let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs())?;
+        let graph = RouteGraph::build(&model, &params)?;
         seconds.push(("graph".to_string(), t.elapsed().as_secs_f64()));
         Ok(Building { points_dropped: 0, points_read: 0, model, graph, places, seconds })
     }

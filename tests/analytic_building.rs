@@ -1,128 +1,28 @@
 //! The seam, kept open (issue 15): a building that is no point cloud, described exactly
-//! by a tool of its own through the public traits only (`pointenv::WalkSurface` and
-//! `ObstacleQuery`), is routed and walked by the crates unchanged. A floor, three 0.17 m
-//! steps up to a platform, one wall along the way; starts between the graph's lattice
-//! nodes. (Evaluating it waits for accessibility's environment seam, issue 15 part 1.)
+//! by a tool of its own through the public traits only (`pointenv::WalkSurface`,
+//! `ObstacleQuery`, `SurfaceEvidence` and `BuildingFeatures`), is routed, walked and
+//! evaluated by the crates unchanged, with the tool's own route cost, IK solver and
+//! criterion plugged in. The building is the tutorial's (`examples/own_environment.rs`,
+//! included here so that the tutorial cannot silently stop working): a floor, three risers
+//! up to a platform, one wall along the way; starts between the graph's lattice nodes.
 
+#[path = "../examples/own_environment.rs"]
+mod own_environment;
+
+use own_environment::{evaluate, StepsBuilding};
+use scanwalk::accessibility::Severity;
 use scanwalk::dhm::{Body, Sex};
 use scanwalk::gait::{Speed, WalkOptions, Walker};
 use scanwalk::glam::{DVec2, DVec3};
-use scanwalk::pointenv::{
-    Cylinder, ObstacleQuery, RegionHit, RegionId, Support, SurfaceSample, WalkSurface,
-};
+use scanwalk::pointenv::WalkSurface;
 use scanwalk::routegraph::{plan_route, GraphParams, PlanOptions, Profile, RouteGraph};
 
-/// Riser height of the three steps (m).
+/// The risers of the walking test (m): within every rule set.
 const RISER: f64 = 0.17;
-/// Going of each step (m).
-const GOING: f64 = 0.30;
-/// Where the first riser stands (m, along x).
-const FIRST_RISER: f64 = 6.0;
-/// The building's extent across (m, along y) and to its far end (m, along x).
-const WIDTH: f64 = 3.0;
-const LENGTH: f64 = 10.0;
-/// Spacing at which the tool counts its surface samples, as `WalkSurface` asks (m).
-const SAMPLE: f64 = 0.05;
-
-/// The exact building: region 0 the floor, 1 and 2 the treads, 3 the platform; a wall
-/// 2.5 m high along y = 0.
-struct Analytic;
-
-impl Analytic {
-    /// The region under `x` and its height, or `None` off the building.
-    fn surface_at(x: f64, y: f64) -> Option<(RegionId, f64)> {
-        if !(0.0..=LENGTH).contains(&x) || !(0.0..=WIDTH).contains(&y) {
-            return None;
-        }
-        let k = ((x - FIRST_RISER) / GOING).floor() + 1.0;
-        let k = k.clamp(0.0, 3.0) as u32;
-        Some((k, f64::from(k) * RISER))
-    }
-}
-
-impl WalkSurface for Analytic {
-    fn regions_in_cylinder(&self, cyl: &Cylinder) -> Vec<RegionHit> {
-        if !(cyl.radius.is_finite() && cyl.centre.is_finite()) {
-            return Vec::new();
-        }
-        // Count the tool's own samples inside, as the contract asks.
-        let mut hits: Vec<RegionHit> = Vec::new();
-        let n = (cyl.radius / SAMPLE).ceil() as i64;
-        let base = (cyl.centre / SAMPLE).floor();
-        for i in -n..=n + 1 {
-            for j in -n..=n + 1 {
-                let xy = (base + DVec2::new(i as f64, j as f64)) * SAMPLE;
-                if xy.distance(cyl.centre) > cyl.radius {
-                    continue;
-                }
-                let Some((region, z)) = Self::surface_at(xy.x, xy.y) else { continue };
-                if z < cyl.z_min || z > cyl.z_max {
-                    continue;
-                }
-                let p = xy.extend(z);
-                match hits.iter_mut().find(|h| h.region == region) {
-                    Some(h) => {
-                        h.centroid = (h.centroid * h.count as f64 + p) / (h.count + 1) as f64;
-                        h.count += 1;
-                    }
-                    None => hits.push(RegionHit { region, count: 1, centroid: p }),
-                }
-            }
-        }
-        hits.sort_by(|a, b| b.count.cmp(&a.count).then(a.region.cmp(&b.region)));
-        hits
-    }
-
-    fn support(&self, xy: DVec2, near_z: f64, max_dz: f64) -> Option<Support> {
-        let (region, z) = Self::surface_at(xy.x, xy.y)?;
-        ((z - near_z).abs() <= max_dz).then_some(Support { z, region, bridged: false })
-    }
-
-    fn support_below(&self, p: DVec3, tolerance: f64) -> Option<Support> {
-        let (region, z) = Self::surface_at(p.x, p.y)?;
-        (z <= p.z + tolerance).then_some(Support { z, region, bridged: false })
-    }
-
-    fn region_count(&self) -> usize {
-        4
-    }
-
-    fn surface_samples(&self, spacing: f64) -> Vec<SurfaceSample> {
-        let (nx, ny) = ((LENGTH / spacing) as i64, (WIDTH / spacing) as i64);
-        let mut out = Vec::new();
-        for i in 0..=nx {
-            for j in 0..=ny {
-                let (x, y) = (i as f64 * spacing, j as f64 * spacing);
-                if let Some((region, z)) = Self::surface_at(x, y) {
-                    out.push(SurfaceSample { position: DVec3::new(x, y, z), region });
-                }
-            }
-        }
-        out
-    }
-}
-
-impl ObstacleQuery for Analytic {
-    fn clearance(&self, at: DVec3, foot: f64, head: f64, max_radius: f64) -> f64 {
-        // The wall is 2.5 m high from the floor; the risers are below foot height.
-        let band_hits_wall = at.z + foot < 2.5 && at.z + head > 0.0;
-        if band_hits_wall {
-            at.y.max(0.0).min(max_radius)
-        } else {
-            max_radius
-        }
-    }
-
-    fn segment_clearance(&self, a: DVec3, b: DVec3, max_radius: f64) -> f64 {
-        // Distance to the wall's face y = 0 (up to 2.5 m).
-        let below = |p: DVec3| if p.z <= 2.5 { p.y.max(0.0) } else { p.y.hypot(p.z - 2.5) };
-        below(a).min(below(b)).min(max_radius)
-    }
-}
 
 #[test]
 fn a_tools_own_building_is_routed_and_walked_through_the_public_traits() {
-    let env = Analytic;
+    let env = StepsBuilding::new(RISER);
     let graph = RouteGraph::build(&env, &GraphParams::default()).expect("graph");
     let walker = Walker::with_bundled(Body::new(1.70, Sex::Male, None).expect("body"), Speed::Free)
         .expect("walker");
@@ -167,5 +67,42 @@ fn a_tools_own_building_is_routed_and_walked_through_the_public_traits() {
             let sup = env.support(h.truncate(), h.z, 0.05).expect("heel on the surface");
             assert!((h.z - sup.z).abs() < 0.005, "from {start}: heel {h} vs {}", sup.z);
         }
+    }
+}
+
+#[test]
+fn a_tools_own_building_is_evaluated_with_its_own_cost_solver_and_criterion() {
+    // 0.19 m risers: ADA 2010 §504.2 allows 7 in (0.178 m), so the stair the tool
+    // described is a violation; 0.17 m passes.
+    for (riser, too_high) in [(0.19, true), (0.17, false)] {
+        let building = StepsBuilding::new(riser);
+        let run = evaluate(&building, DVec3::new(0.8, 1.5, 0.0)).expect("evaluation");
+        let e = &run.outcome.evaluation;
+        assert!(e.reachable, "riser {riser}: {:?} {:?}", e.reason, e.stop);
+        assert!(run.cost_calls > 0, "the tool's route cost was not asked");
+        assert!(run.ik_calls > 0, "the tool's IK solver was not asked");
+        // The tool's criterion, with the walk's step count.
+        let own: Vec<_> = e.findings_of("tool/step count").collect();
+        assert_eq!(own.len(), 1, "{:?}", e.findings);
+        assert_eq!(own[0].measured, e.steps.expect("steps") as f64);
+        // The stair, known only from the tool's BuildingFeatures, is audited.
+        let risers: Vec<_> =
+            e.findings.iter().filter(|f| f.rule.contains("504.2 riser height")).collect();
+        if too_high {
+            assert!(
+                risers.iter().any(
+                    |f| f.severity == Severity::Violation && (f.measured - riser).abs() < 0.003
+                ),
+                "riser {riser}: {:?}",
+                e.findings
+            );
+        } else {
+            assert!(
+                risers.iter().all(|f| f.severity != Severity::Violation),
+                "riser {riser}: {risers:?}"
+            );
+        }
+        // An exact surface: no finding the scan could not decide.
+        assert_eq!(e.cannot_tell, 0, "riser {riser}: {:?}", e.findings);
     }
 }

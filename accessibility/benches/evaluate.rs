@@ -14,7 +14,7 @@ fn bench(c: &mut Criterion) {
     let (cloud, truth) = pointenv::synth::office(2_000_000, 1).expect("office");
     let model = EnvironmentBuilder::default().build(&cloud).expect("model");
     let params = GraphParams::for_environment(model.params());
-    let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs()).expect("graph");
+    let graph = RouteGraph::build(&model, &params).expect("graph");
     let place = |n: &str| DVec3::from_array(truth.places[n]);
     let (a, b) = (place("corridor_g"), place("room_s3"));
     let adult = Evaluator::new(Profile::adult(), RuleSet::Ada2010).expect("evaluator");

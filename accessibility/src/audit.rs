@@ -2,7 +2,7 @@
 //! mode).
 
 use glam::DVec3;
-use pointenv::EnvironmentModel;
+use pointenv::Environment;
 use routegraph::RouteGraph;
 
 use crate::context::Context;
@@ -17,7 +17,7 @@ use crate::rules::RuleSet;
 /// and ramp criteria read no profile; the context carries an adult's only because every
 /// context has one.
 pub fn audit_stairs_and_ramps(
-    model: &EnvironmentModel,
+    model: &dyn Environment,
     graph: &RouteGraph,
     rules: RuleSet,
 ) -> Vec<Finding> {

@@ -3,7 +3,7 @@
 use dhm::Body;
 use gait::Walk;
 use glam::DVec3;
-use pointenv::EnvironmentModel;
+use pointenv::Environment;
 use routegraph::{Edge, Node, Plan, RouteGraph};
 
 use crate::place::PlaceUncertainty;
@@ -14,8 +14,8 @@ use crate::rules::{Limits, RuleSet};
 /// build one yourself to run criteria over a route and walk of your own.
 #[derive(Clone, Copy)]
 pub struct Context<'a> {
-    /// The environment model.
-    pub model: &'a EnvironmentModel,
+    /// The environment: a built model or any other implementor of the query traits.
+    pub model: &'a (dyn Environment + 'a),
     /// The route graph built over it.
     pub graph: &'a RouteGraph,
     /// Start and goal as asked.
@@ -51,7 +51,7 @@ impl<'a> Context<'a> {
 
     /// The standard uncertainties of measures at places of the model (see
     /// [`PlaceUncertainty`]).
-    pub fn place(&self) -> PlaceUncertainty<'a, EnvironmentModel> {
+    pub fn place(&self) -> PlaceUncertainty<'a, dyn Environment + 'a> {
         PlaceUncertainty::new(self.model)
     }
 

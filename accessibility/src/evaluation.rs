@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use gait::{Walk, Walker};
 use glam::DVec3;
-use pointenv::EnvironmentModel;
-use routegraph::{plan_route, Plan, PlanOptions, RouteGraph};
+use pointenv::Environment;
+use routegraph::{plan_route, Plan, PlanOptions, RouteCost, RouteGraph};
 use serde::{Deserialize, Serialize};
 
 use crate::context::Context;
@@ -110,7 +110,7 @@ pub fn evaluate(ctx: &Context, criteria: &[Box<dyn Criterion>]) -> Vec<Finding> 
 ///
 /// ```no_run
 /// use accessibility::{Evaluator, Profile, RuleSet};
-/// # fn demo(model: &pointenv::EnvironmentModel, graph: &routegraph::RouteGraph) -> accessibility::Result<()> {
+/// # fn demo(model: &dyn pointenv::Environment, graph: &routegraph::RouteGraph) -> accessibility::Result<()> {
 /// let ev = Evaluator::new(Profile::elderly(), RuleSet::Ada2010)?;
 /// let e = ev.evaluate(model, graph, glam::DVec3::new(1.0, 9.0, 0.0), glam::DVec3::new(20.0, 9.0, 0.0))?;
 /// println!("{}", accessibility::text_summary(&e));
@@ -122,6 +122,8 @@ pub struct Evaluator {
     criteria: Vec<Box<dyn Criterion>>,
     walker: Option<Walker>,
     walk_options: gait::WalkOptions,
+    /// The route's cost model, when not the profile's own (see [`Evaluator::with_route_cost`]).
+    route_cost: Option<Box<dyn RouteCost + Send + Sync>>,
     /// Options of the route search and trajectory.
     pub plan_options: PlanOptions,
 }
@@ -152,8 +154,25 @@ impl Evaluator {
             criteria: default_criteria(),
             walker,
             walk_options,
+            route_cost: None,
             plan_options: PlanOptions::default(),
         })
+    }
+
+    /// Routes with `cost` instead of the profile's own route profile (a tool's own cost
+    /// model: preferring lifts, avoiding a wing). The profile's body still walks the route
+    /// and its limits still find the way audited when `cost` refuses one.
+    pub fn with_route_cost(mut self, cost: Box<dyn RouteCost + Send + Sync>) -> Evaluator {
+        self.route_cost = Some(cost);
+        self
+    }
+
+    /// Walks with `walker` instead of the profile's own (for example one with its own IK
+    /// solvers, [`gait::Walker::with_posture_solver`]); `None` makes the profile one that
+    /// does not walk (routes and criteria only).
+    pub fn with_walker(mut self, walker: Option<Walker>) -> Evaluator {
+        self.walker = walker;
+        self
     }
 
     /// The same with other criteria.
@@ -185,7 +204,7 @@ impl Evaluator {
     /// An unreachable goal is not an error: see [`Evaluation::reachable`].
     pub fn evaluate(
         &self,
-        model: &EnvironmentModel,
+        model: &dyn Environment,
         graph: &RouteGraph,
         from: DVec3,
         to: DVec3,
@@ -200,7 +219,7 @@ impl Evaluator {
     /// As [`Evaluator::evaluate`].
     pub fn evaluate_traced(
         &self,
-        model: &EnvironmentModel,
+        model: &dyn Environment,
         graph: &RouteGraph,
         from: DVec3,
         to: DVec3,
@@ -211,8 +230,12 @@ impl Evaluator {
             }
         }
         let t0 = Instant::now();
-        let route = self.profile.route_profile();
-        let planned = plan_route(model, graph, from, to, &route, &self.plan_options);
+        let own = self.profile.route_profile();
+        let cost: &dyn RouteCost = match &self.route_cost {
+            Some(c) => c.as_ref(),
+            None => &own,
+        };
+        let planned = plan_route(model, graph, from, to, cost, &self.plan_options);
         let (plan, refused_way, reason) = match planned {
             Ok(plan) => (Some(plan), None, None),
             Err(e @ routegraph::Error::NoRoute { .. }) => {
@@ -245,7 +268,7 @@ impl Evaluator {
     /// refuses the trajectory (non-finite points).
     pub fn evaluate_plan(
         &self,
-        model: &EnvironmentModel,
+        model: &dyn Environment,
         graph: &RouteGraph,
         from: DVec3,
         to: DVec3,
@@ -261,7 +284,7 @@ impl Evaluator {
     #[allow(clippy::too_many_arguments)]
     fn evaluate_plan_traced(
         &self,
-        model: &EnvironmentModel,
+        model: &dyn Environment,
         graph: &RouteGraph,
         from: DVec3,
         to: DVec3,
@@ -373,7 +396,7 @@ impl Evaluator {
     /// that finds no way (the graph does not join start and goal).
     fn refused_way(
         &self,
-        model: &EnvironmentModel,
+        model: &dyn Environment,
         graph: &RouteGraph,
         from: DVec3,
         to: DVec3,

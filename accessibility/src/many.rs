@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use glam::DVec3;
-use pointenv::EnvironmentModel;
+use pointenv::Environment;
 use rayon::prelude::*;
 use routegraph::RouteGraph;
 use serde::{Deserialize, Serialize};
@@ -145,7 +145,7 @@ impl BuildingTable {
 /// the walker's errors for a profile that cannot be set up; [`Error::NonFinitePoint`] for a
 /// pair with a non-finite point.
 pub fn evaluate_many(
-    model: &EnvironmentModel,
+    model: &dyn Environment,
     graph: &RouteGraph,
     pairs: &[Pair],
     profiles: &[Profile],

@@ -170,6 +170,9 @@ mod tests {
         fn column_size(&self) -> f64 {
             0.05
         }
+        fn accuracy(&self) -> pointenv::MeasureAccuracy {
+            pointenv::MeasureAccuracy::SCAN
+        }
         fn scan_quality(&self, _: DVec3, _: f64) -> Option<ScanQuality> {
             self.0
         }

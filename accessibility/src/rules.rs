@@ -135,24 +135,25 @@ pub mod japan {
 /// 3/8 in = 9.5 mm between the largest and smallest in a flight. Both rule sets use it.
 pub const UNIFORMITY_M: f64 = ibc2018::UNIFORMITY_M;
 
-/// The method's validated accuracy, as expanded uncertainties (`2u`): what the model gets
-/// wrong on a clean scan, measured against synthetic truth. Each is the floor of a
-/// measure's uncertainty; the scan's own noise and density at the place add to it
-/// ([`PlaceUncertainty`](crate::PlaceUncertainty), `docs/uncertainty.md`).
+/// The method's validated accuracy on a scan, as expanded uncertainties (`2u`):
+/// [`pointenv::MeasureAccuracy::SCAN`], where each figure's source is given. The criteria
+/// take the floors of their uncertainties from the environment
+/// ([`SurfaceEvidence::accuracy`](pointenv::SurfaceEvidence::accuracy)); these constants
+/// are the scan's, for the tolerances of rule limits and of what counts as a ramp.
 pub mod tolerance {
-    /// Widths from clearance cylinders (route graph tests: within 2 cm of the truth).
-    pub const WIDTH_M: f64 = 0.01;
-    /// Heights of level changes and risers, from column and region heights (voxel means
-    /// of points with 3 mm range noise: the synthetic office's floors measure within 2 mm).
-    pub const HEIGHT_M: f64 = 0.003;
+    use pointenv::MeasureAccuracy;
+
+    /// Widths from clearance cylinders.
+    pub const WIDTH_M: f64 = MeasureAccuracy::SCAN.width_m;
+    /// Heights of level changes and risers.
+    pub const HEIGHT_M: f64 = MeasureAccuracy::SCAN.height_m;
     /// Lengths along the floor from region footprints (half a 5 cm voxel).
-    pub const LENGTH_M: f64 = 0.025;
-    /// Goings of a model stair, nosing line to nosing line (pointenv's stair tests: within
-    /// 1 cm of the truth). A 0.26 m going must fail ADA's 280 mm, which the footprint
-    /// tolerance above would forgive.
-    pub const GOING_M: f64 = 0.01;
+    pub const LENGTH_M: f64 = MeasureAccuracy::SCAN.length_m;
+    /// Goings of a model stair, nosing line to nosing line. A 0.26 m going must fail ADA's
+    /// 280 mm, which the footprint tolerance above would forgive.
+    pub const GOING_M: f64 = MeasureAccuracy::SCAN.going_m;
     /// Slopes from plane fits, degrees.
-    pub const SLOPE_DEG: f64 = 0.25;
+    pub const SLOPE_DEG: f64 = MeasureAccuracy::SCAN.slope_deg;
 }
 
 /// Every limit a rule set gives, ready for the criteria. `None` where the standard has no

@@ -30,7 +30,7 @@ fn scanned(case: &Case) -> (SyntheticBuilding, EnvironmentModel, RouteGraph) {
     let cloud = building.scan(&opts).expect("scan");
     let model = EnvironmentBuilder::default().build(&cloud).expect("model");
     let params = GraphParams::for_environment(model.params());
-    let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs()).expect("graph");
+    let graph = RouteGraph::build(&model, &params).expect("graph");
     (building, model, graph)
 }
 

@@ -52,7 +52,7 @@ fn walks_up_and_down_a_scanned_stair() {
     let cloud = building.scan(&opts).expect("scan");
     let model = EnvironmentBuilder::default().build(&cloud).expect("model");
     let params = GraphParams::for_environment(model.params());
-    let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs()).expect("graph");
+    let graph = RouteGraph::build(&model, &params).expect("graph");
     let place = |n: &str| DVec3::from_array(building.truth().places[n]);
     let (bottom, top) = (place("stair_bottom"), place("stair_top"));
     let walker =

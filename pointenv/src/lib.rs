@@ -21,8 +21,11 @@ pub use error::{Error, Result};
 /// The glam whose `f64` types (`DVec3`, `DVec2`, ...) this crate's API takes and returns,
 /// so that a user need not match its version by hand.
 pub use glam;
-pub use model::{EnvironmentBuilder, EnvironmentModel, PointClass, Ramp, Region, Segment, Stair};
+pub use model::{
+    EnvironmentBuilder, EnvironmentModel, Landing, PointClass, Ramp, RampRun, Region, Segment,
+    Stair,
+};
 pub use query::{
-    Cylinder, ObstacleQuery, RegionHit, RegionId, ScanQuality, Support, SurfaceColumn,
-    SurfaceEvidence, SurfaceSample, WalkSurface,
+    BuildingFeatures, Cylinder, Environment, MeasureAccuracy, ObstacleQuery, RegionHit, RegionId,
+    RegionPlane, ScanQuality, Support, SurfaceColumn, SurfaceEvidence, SurfaceSample, WalkSurface,
 };

@@ -1,10 +1,16 @@
 //! The query traits: the seams through which everything downstream sees the environment.
 //!
-//! [`EnvironmentModel`](crate::EnvironmentModel) implements both; a tool with its own map
-//! (a mesh, a BIM model) can implement them and drive route search and walking unchanged.
+//! [`EnvironmentModel`](crate::EnvironmentModel) implements all four: [`WalkSurface`]
+//! (where a foot can stand), [`ObstacleQuery`] (what a body keeps clear of),
+//! [`SurfaceEvidence`] (what a measurement of the surface rests on) and
+//! [`BuildingFeatures`] (stairs, ramps and each region's plane). A tool with its own map (a
+//! mesh, a BIM model) implements them and drives route search, walking and the
+//! accessibility evaluation unchanged; [`Environment`] names the four together.
 
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
+
+use crate::model::{Ramp, Region, Stair};
 
 /// Index of a walk-surface region W_k.
 pub type RegionId = u32;
@@ -154,6 +160,51 @@ pub struct ScanQuality {
     pub column_m: f64,
 }
 
+/// The accuracy an environment's measures are validated to, each as an expanded uncertainty
+/// (`2u`): the floor under every uncertainty the accessibility criteria report, to which
+/// the scan's own noise and density at each place add. A built model of a scan has
+/// [`MeasureAccuracy::SCAN`]; an exact map (a BIM model) [`MeasureAccuracy::EXACT`]; a tool
+/// whose map has a known error (a photogrammetric mesh) gives its own.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MeasureAccuracy {
+    /// Clear widths between obstacles (m).
+    pub width_m: f64,
+    /// Heights of surfaces: level changes, risers, rises (m).
+    pub height_m: f64,
+    /// Lengths along the floor from region footprints: landings (m).
+    pub length_m: f64,
+    /// Goings of stairs, nosing to nosing (m).
+    pub going_m: f64,
+    /// Slopes of surfaces (degrees).
+    pub slope_deg: f64,
+}
+
+impl MeasureAccuracy {
+    /// The built model of a scan at its default 5 cm voxels, measured against synthetic
+    /// truth: widths from clearance cylinders within 1 cm (routegraph's tests: within 2 cm
+    /// of the truth); heights from column and region heights within 3 mm (voxel means of
+    /// points with 3 mm range noise: the synthetic office's floors measure within 2 mm);
+    /// lengths from region footprints within half a voxel (25 mm); goings from the stair
+    /// detector's nosing lines within 1 cm (pointenv's stair tests); slopes from plane
+    /// fits within 0.25°.
+    pub const SCAN: MeasureAccuracy = MeasureAccuracy {
+        width_m: 0.01,
+        height_m: 0.003,
+        length_m: 0.025,
+        going_m: 0.01,
+        slope_deg: 0.25,
+    };
+
+    /// An exact environment: no floor (what remains is the sampling of its surface).
+    pub const EXACT: MeasureAccuracy = MeasureAccuracy {
+        width_m: 0.0,
+        height_m: 0.0,
+        length_m: 0.0,
+        going_m: 0.0,
+        slope_deg: 0.0,
+    };
+}
+
 /// What the walk surface's measurement rests on: its columns and their noise. The built
 /// [`EnvironmentModel`](crate::EnvironmentModel) answers from its scan; an exact surface (a
 /// mesh, a BIM model) returns its heights with one point each and a zero noise.
@@ -176,4 +227,110 @@ pub trait SurfaceEvidence {
     /// How well the surface within `radius` of `at.xy` and near `at.z` (±0.1 m) is
     /// resolved; `None` when there is too little surface there for a plane.
     fn scan_quality(&self, at: DVec3, radius: f64) -> Option<ScanQuality>;
+
+    /// The accuracy the environment's measures are validated to (see [`MeasureAccuracy`]).
+    fn accuracy(&self) -> MeasureAccuracy;
+}
+
+/// A walk-surface region's plane and extent: what the criteria read of a region (its
+/// height, its slope, where it is).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RegionPlane {
+    /// Centroid of the region's surface (m).
+    pub centroid: DVec3,
+    /// Mean height of the surface (m).
+    pub height_m: f64,
+    /// The plane's gradient (dz/dx, dz/dy) through `centroid`.
+    pub gradient: DVec2,
+    /// The plane's slope from horizontal (degrees).
+    pub slope_deg: f64,
+    /// Horizontal bounds `(min, max)` of its footprint (m).
+    pub bounds: (DVec2, DVec2),
+    /// Area of its footprint (m²).
+    pub area_m2: f64,
+}
+
+impl RegionPlane {
+    /// Height of the plane at `(x, y)`.
+    pub fn plane_z(&self, x: f64, y: f64) -> f64 {
+        self.centroid.z
+            + self.gradient.x * (x - self.centroid.x)
+            + self.gradient.y * (y - self.centroid.y)
+    }
+}
+
+impl From<&Region> for RegionPlane {
+    fn from(r: &Region) -> Self {
+        RegionPlane {
+            centroid: r.centroid,
+            height_m: r.height_m,
+            gradient: r.gradient,
+            slope_deg: r.slope_deg,
+            bounds: r.bounds,
+            area_m2: r.area_m2,
+        }
+    }
+}
+
+/// The building's elements as the environment knows them: its stairs and ramps (whose
+/// treads, runs and landings are regions of the [`WalkSurface`]), each region's plane, and
+/// the resolution its places are known to. The route graph marks stair edges from
+/// [`stairs`](Self::stairs); the accessibility criteria judge the stairs and ramps and read
+/// heights and slopes from [`region_plane`](Self::region_plane).
+///
+/// What callers rely on: region ids as [`WalkSurface`]'s; a stair's `treads`, `bottom` and
+/// `top` and a ramp run's and landing's `region` are such ids; metres and degrees. Every
+/// method but [`resolution_m`](Self::resolution_m) has a default: an environment that knows
+/// no stairs or ramps returns none (a stair is then only steps between regions, routed but
+/// not audited as a flight), and one without region planes leaves out what needs them
+/// (e.g. slope findings).
+pub trait BuildingFeatures {
+    /// The stairs, in id order (`stairs()[k].id == k`).
+    fn stairs(&self) -> &[Stair] {
+        &[]
+    }
+
+    /// The ramps, in id order (`ramps()[k].id == k`).
+    fn ramps(&self) -> &[Ramp] {
+        &[]
+    }
+
+    /// Region `id`'s plane and extent; `None` for an unknown id (or when not known).
+    fn region_plane(&self, id: RegionId) -> Option<RegionPlane> {
+        let _ = id;
+        None
+    }
+
+    /// Appends to `out` the centres of region `id`'s footprint cells (cells of
+    /// [`resolution_m`](Self::resolution_m)), for lengths measured across a region (a
+    /// landing's depth, a tread's going). Default: none (those lengths are then left out).
+    fn region_footprint(&self, id: RegionId, out: &mut Vec<DVec2>) {
+        let _ = (id, out);
+    }
+
+    /// Appends to `out` the surface points of region `id` (a scan's points; an exact
+    /// surface's samples on a lattice of about [`resolution_m`](Self::resolution_m)), for
+    /// the plane fits that measure slopes with their uncertainty. Default: none (the slope
+    /// is then the region plane's, with the method's validated uncertainty).
+    fn region_points(&self, id: RegionId, out: &mut Vec<DVec3>) {
+        let _ = (id, out);
+    }
+
+    /// The size of the smallest cell the environment resolves (m): a scan's voxel; for an
+    /// exact surface, the spacing it answers [`WalkSurface`]'s counts on. Criteria use it
+    /// as the least distance two measured places can be apart.
+    fn resolution_m(&self) -> f64;
+}
+
+/// Everything the accessibility evaluation asks of an environment: the four query traits,
+/// and `Sync` (evaluations run on several threads). Implemented for every type that has
+/// them, so a caller never implements it; take `&dyn Environment` to accept any.
+pub trait Environment:
+    WalkSurface + ObstacleQuery + SurfaceEvidence + BuildingFeatures + Sync
+{
+}
+
+impl<T: WalkSurface + ObstacleQuery + SurfaceEvidence + BuildingFeatures + Sync + ?Sized>
+    Environment for T
+{
 }

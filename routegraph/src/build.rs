@@ -37,7 +37,10 @@ use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use glam::{DVec2, DVec3};
-use pointenv::{EnvironmentBuilder, ObstacleQuery, RegionId, Stair, SurfaceSample, WalkSurface};
+use pointenv::{
+    BuildingFeatures, EnvironmentBuilder, ObstacleQuery, RegionId, Stair, SurfaceSample,
+    WalkSurface,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -196,8 +199,10 @@ enum Sampled {
 
 impl RouteGraph {
     /// Builds G_N over the walk surfaces and obstacles of `env` (see the [module
-    /// docs](crate::build) for the steps). `env` must be `Sync`: the nodes are sampled and
-    /// their clearances measured on rayon's threads.
+    /// docs](crate::build) for the steps); the edges between the surfaces of one of its
+    /// [`stairs`](BuildingFeatures::stairs) (treads and the floors at both ends) are marked
+    /// with that stair ([`Edge::stair`]), so that routes and errors can name it. `env` must
+    /// be `Sync`: the nodes are sampled and their clearances measured on rayon's threads.
     ///
     /// # Errors
     ///
@@ -223,23 +228,9 @@ impl RouteGraph {
     /// ```
     pub fn build<W>(env: &W, params: &GraphParams) -> Result<Self>
     where
-        W: WalkSurface + ObstacleQuery + Sync + ?Sized,
+        W: WalkSurface + ObstacleQuery + BuildingFeatures + Sync + ?Sized,
     {
-        Self::build_with_stairs(env, params, &[])
-    }
-
-    /// As [`RouteGraph::build`], and the edges between the surfaces of one of `stairs`
-    /// (its treads and the floors at its ends) are marked with that stair
-    /// ([`Edge::stair`]), so that routes and errors can name it. Pass
-    /// [`EnvironmentModel::stairs`](pointenv::EnvironmentModel::stairs) for a scanned model.
-    ///
-    /// # Errors
-    ///
-    /// As [`RouteGraph::build`].
-    pub fn build_with_stairs<W>(env: &W, params: &GraphParams, stairs: &[Stair]) -> Result<Self>
-    where
-        W: WalkSurface + ObstacleQuery + Sync + ?Sized,
-    {
+        let stairs = env.stairs();
         params.validate()?;
         let mut stats = GraphStats::default();
         let mut clock = Lap::start();

@@ -89,7 +89,7 @@ pub struct Edge {
     /// missed between two surfaces that continue into each other.
     pub over_gap: bool,
     /// The stair whose surfaces it joins (an index into [`RouteGraph::stairs`]), when the
-    /// graph was built with stairs ([`RouteGraph::build_with_stairs`]).
+    /// environment has stairs ([`pointenv::BuildingFeatures::stairs`]).
     pub stair: Option<usize>,
 }
 
@@ -292,7 +292,8 @@ impl RouteGraph {
         &self.components
     }
 
-    /// The stairs it was built with (empty unless [`RouteGraph::build_with_stairs`]).
+    /// The stairs it was built with (its environment's
+    /// [`stairs`](pointenv::BuildingFeatures::stairs)).
     pub fn stairs(&self) -> &[StairInfo] {
         &self.stairs
     }

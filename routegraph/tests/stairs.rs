@@ -13,7 +13,7 @@ fn a_wheelchair_is_told_which_stair_blocks_it() {
     let model = EnvironmentBuilder::default().build(&cloud).expect("model");
     assert_eq!(model.stairs().len(), 1, "stairs {:?}", model.stairs());
     let params = GraphParams::for_environment(model.params());
-    let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs()).expect("graph");
+    let graph = RouteGraph::build(&model, &params).expect("graph");
     assert!(graph.edges().iter().any(|e| e.stair == Some(0)));
     let place = |n: &str| glam::DVec3::from(b.truth().places[n]);
     let (start, goal) = (place("stair_bottom"), place("stair_top"));
@@ -50,7 +50,7 @@ fn the_trajectory_runs_straight_up_a_flight() {
             .expect("scan");
         let model = EnvironmentBuilder::default().build(&cloud).expect("model");
         let params = GraphParams::for_environment(model.params());
-        let graph = RouteGraph::build_with_stairs(&model, &params, model.stairs()).expect("graph");
+        let graph = RouteGraph::build(&model, &params).expect("graph");
         let place = |n: &str| glam::DVec3::from(b.truth().places[n]);
         let (bottom, top) = (place("bottom"), place("top"));
         let plan =

@@ -3,7 +3,6 @@
 
 use dhm::{Body, Joint, Side, WorldTransforms};
 use glam::DVec3;
-use pointenv::{ObstacleQuery, WalkSurface};
 
 use super::Criterion;
 use crate::context::Context;
@@ -127,7 +126,6 @@ pub fn min_body_clearance(
     let s = body.dimensions().stature / REFERENCE_STATURE_M;
     let reach = REACH_M * s + search_radius_m;
     let mut world = WorldTransforms::default();
-    let grid = ctx.model.obstacle_grid();
     let mut best: Option<(f64, DVec3, &'static str)> = None;
     for pose in walk.motion.poses.iter().step_by(frame_stride.max(1)) {
         let root = pose.root_position;
@@ -139,7 +137,7 @@ pub fn min_body_clearance(
         // every obstacle in the band, so only capsules that could come within the search
         // radius are queried.
         let band = (root.z - 1.2 * s, root.z + 1.1 * s);
-        let c = grid.horizontal_clearance(root.truncate(), band.0, band.1, reach);
+        let c = ctx.model.clearance(root, band.0 - root.z, band.1 - root.z, reach);
         if c >= reach {
             continue;
         }
@@ -191,7 +189,7 @@ impl Criterion for BodyClearance {
         .with_element(segment);
         // Where the obstacle's face is, as the scan there places it: one of a width's two
         // faces, so the width's validated accuracy over √2.
-        let floor = crate::rules::tolerance::WIDTH_M / std::f64::consts::SQRT_2;
+        let floor = ctx.model.accuracy().width_m / std::f64::consts::SQRT_2;
         // Read on the floor under the place (the scan's quality is its walk surface's).
         let floor_at = ctx.model.support_below(at, 0.0).map_or(at, |s| at.truncate().extend(s.z));
         let mut f = f.with_uncertainty(ctx.place().face(floor_at, floor));

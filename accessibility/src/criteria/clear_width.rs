@@ -5,9 +5,7 @@ use glam::{DVec2, DVec3};
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, Bound, Finding};
-use crate::rules::tolerance;
 use crate::uncertainty::COVERAGE_K;
-use pointenv::ObstacleQuery;
 
 /// Nodes across the route within this distance (m) of a route node count for its passage.
 const CROSS_REACH_M: f64 = 1.2;
@@ -105,7 +103,7 @@ pub fn chord_width(ctx: &Context, q: DVec3) -> f64 {
 fn free_run(ctx: &Context, q: DVec3, u: DVec2, limit: f64) -> f64 {
     let params = ctx.graph.params();
     let (foot, head) = (params.foot_height_m, params.body_height_m);
-    let hit = HIT_VOXELS * ctx.model.voxel_size();
+    let hit = HIT_VOXELS * ctx.model.resolution_m();
     let mut t = 0.0;
     for _ in 0..MAX_TRACE_STEPS {
         let c = ctx.model.clearance(q + u.extend(0.0) * t, foot, head, limit);
@@ -200,7 +198,7 @@ impl Criterion for ClearWidth {
             };
             let element = if place.is_door { "door" } else { "passage" };
             let m = place.width_m;
-            let u = ctx.place().width(place.location, tolerance::WIDTH_M);
+            let u = ctx.place().width(place.location, ctx.model.accuracy().width_m);
             let f = match judge(m, limit.value, Bound::AtLeast, COVERAGE_K * u) {
                 Some(sev) => Finding::against(
                     limit,

@@ -4,14 +4,13 @@
 //! told apart from changes of level.
 
 use glam::{DVec2, DVec3};
-use pointenv::{SurfaceEvidence, WalkSurface};
+use pointenv::SurfaceEvidence;
 
 use super::edges::{fit_edge, fit_lip, EdgeFit};
 use super::stairs::route_flights;
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{Bound, Finding, Severity};
-use crate::rules::tolerance;
 use crate::uncertainty::{needed_uncertainty, verdict, Verdict, COVERAGE_K};
 
 /// A sample of the route for [`surface_changes`]: a place on the walk surface and the
@@ -240,13 +239,14 @@ fn merge(mut v: Vec<SurfaceChange>) -> Vec<SurfaceChange> {
 pub fn route_samples(ctx: &Context) -> Vec<RouteSample> {
     let Some(plan) = ctx.plan else { return Vec::new() };
     let pts = &plan.trajectory.points;
-    let step = 2.0 * ctx.model.voxel_size();
+    let step = 2.0 * ctx.model.resolution_m();
     let treads: Vec<u32> = ctx.model.stairs().iter().flat_map(|s| s.treads.clone()).collect();
     // 1:20 (ADA 405.1) plus the slope tolerance of the plane fits.
     let ramp_deg = crate::finding::slope_deg(crate::rules::ada2010::RUNNING_SLOPE)
         + crate::finding::SLOPE_TOL_DEG;
-    let excluded =
-        |r: u32| treads.contains(&r) || ctx.model.region(r).is_some_and(|g| g.slope_deg > ramp_deg);
+    let excluded = |r: u32| {
+        treads.contains(&r) || ctx.model.region_plane(r).is_some_and(|g| g.slope_deg > ramp_deg)
+    };
     let reach = super::edges::REACH_M;
     let mut out = Vec::new();
     let mut along = 0.0;
@@ -422,13 +422,16 @@ impl Criterion for LevelChanges {
             let (h, u) = match measured {
                 Some(s) => (s.offset_m.abs(), s.uncertainty_m),
                 None => {
-                    let h = match (ctx.model.region(e.regions[0]), ctx.model.region(e.regions[1])) {
+                    let h = match (
+                        ctx.model.region_plane(e.regions[0]),
+                        ctx.model.region_plane(e.regions[1]),
+                    ) {
                         (Some(a), Some(b)) if a.slope_deg < 1.0 && b.slope_deg < 1.0 => {
                             (a.height_m - b.height_m).abs()
                         }
                         _ => e.step_m,
                     };
-                    (h, ctx.place().rise(a.position, b.position, tolerance::HEIGHT_M))
+                    (h, ctx.place().rise(a.position, b.position, ctx.model.accuracy().height_m))
                 }
             };
             self.judge(ctx, h, u, at, "single step", out);

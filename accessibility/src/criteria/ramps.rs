@@ -23,10 +23,10 @@ struct Run {
     location: DVec3,
 }
 
-/// Standard uncertainty of a fitted slope (degrees): the fit's own, with the method's
-/// validated accuracy.
-fn slope_u(fit_u_deg: Option<f64>) -> f64 {
-    combine(&[tolerance::SLOPE_DEG / COVERAGE_K, fit_u_deg.unwrap_or(0.0)])
+/// Standard uncertainty of a fitted slope (degrees): the fit's own, with the environment's
+/// validated accuracy `floor_2u_deg`.
+fn slope_u(fit_u_deg: Option<f64>, floor_2u_deg: f64) -> f64 {
+    combine(&[floor_2u_deg / COVERAGE_K, fit_u_deg.unwrap_or(0.0)])
 }
 
 /// The slope limit for a ramp of total rise `rise` (Japan allows 1:8 up to 16 cm).
@@ -120,11 +120,12 @@ fn judge_run(ctx: &Context, run: &Run, total_rise: Option<f64>, out: &mut Vec<Fi
 }
 
 fn judge_model_ramp(ctx: &Context, ramp: &Ramp, out: &mut Vec<Finding>) {
+    let acc = ctx.model.accuracy();
     let rise = ramp.rise_m();
     let at = ramp
         .runs
         .first()
-        .and_then(|r| ctx.model.region(r.region))
+        .and_then(|r| ctx.model.region_plane(r.region))
         .map_or(DVec3::ZERO, |r| r.centroid);
     out.push(
         Finding::info(
@@ -145,7 +146,7 @@ fn judge_model_ramp(ctx: &Context, ramp: &Ramp, out: &mut Vec<Finding>) {
         .with_element(format!("ramp {}", ramp.id)),
     );
     for (k, r) in ramp.runs.iter().enumerate() {
-        let location = ctx.model.region(r.region).map_or_else(
+        let location = ctx.model.region_plane(r.region).map_or_else(
             || (r.low_end.a + r.low_end.b + r.high_end.a + r.high_end.b) * 0.25,
             |g| g.centroid,
         );
@@ -159,22 +160,19 @@ fn judge_model_ramp(ctx: &Context, ramp: &Ramp, out: &mut Vec<Finding>) {
         let run = Run {
             element: format!("ramp {} run {k}", ramp.id),
             slope_deg: slope,
-            u_slope_deg: slope_u(fit.map(|f| f.u_running_deg)),
-            cross_slope_deg: Some((cross, slope_u(fit.map(|f| f.u_cross_deg)))),
-            rise_m: Some((
-                r.rise_m,
-                place.rise(mid(&r.low_end), mid(&r.high_end), tolerance::HEIGHT_M),
-            )),
-            width_m: Some((r.width_m, place.width(location, tolerance::WIDTH_M))),
+            u_slope_deg: slope_u(fit.map(|f| f.u_running_deg), acc.slope_deg),
+            cross_slope_deg: Some((cross, slope_u(fit.map(|f| f.u_cross_deg), acc.slope_deg))),
+            rise_m: Some((r.rise_m, place.rise(mid(&r.low_end), mid(&r.high_end), acc.height_m))),
+            width_m: Some((r.width_m, place.width(location, acc.width_m))),
             location,
         };
         judge_run(ctx, &run, Some(rise), out);
     }
     let l = &ctx.limits().landing_length;
     for (k, landing) in ramp.landings.iter().enumerate() {
-        let at = ctx.model.region(landing.region).map_or(at, |g| g.centroid);
+        let at = ctx.model.region_plane(landing.region).map_or(at, |g| g.centroid);
         // Read where the landing is: a landing round a corner has its centroid off it.
-        let u = ctx.place().width(on_region(ctx.model, landing.region, at), tolerance::LENGTH_M);
+        let u = ctx.place().width(on_region(ctx.model, landing.region, at), acc.length_m);
         if let Some(sev) = judge(landing.length_m, l.value, Bound::AtLeast, COVERAGE_K * u) {
             out.push(
                 Finding::against(
@@ -199,10 +197,12 @@ fn judge_model_ramp(ctx: &Context, ramp: &Ramp, out: &mut Vec<Finding>) {
 
 /// The column of region `region` nearest `at`, at the region's height (`at` when the
 /// region has none).
-fn on_region(model: &pointenv::EnvironmentModel, region: u32, at: DVec3) -> DVec3 {
-    let z = model.region(region).map_or(at.z, |g| g.height_m);
-    model
-        .region_footprint(region)
+fn on_region(model: &dyn pointenv::Environment, region: u32, at: DVec3) -> DVec3 {
+    let z = model.region_plane(region).map_or(at.z, |g| g.height_m);
+    let mut cells = Vec::new();
+    model.region_footprint(region, &mut cells);
+    cells
+        .into_iter()
         .min_by(|a, b| {
             a.distance_squared(at.truncate()).total_cmp(&b.distance_squared(at.truncate()))
         })
@@ -219,7 +219,7 @@ const TRIM_SIDE: f64 = 0.1;
 
 /// Running and cross slope of a sloped region (degrees), as [`trimmed_slopes`] measures
 /// them.
-pub fn trimmed_slopes_deg(model: &pointenv::EnvironmentModel, region: u32) -> Option<(f64, f64)> {
+pub fn trimmed_slopes_deg(model: &dyn pointenv::Environment, region: u32) -> Option<(f64, f64)> {
     trimmed_slopes(model, region).map(|f| (f.running_deg, f.cross_deg))
 }
 
@@ -228,8 +228,8 @@ pub fn trimmed_slopes_deg(model: &pointenv::EnvironmentModel, region: u32) -> Op
 /// and sides (10 %) trimmed. The whole-region plane reads a short run flatter than it is
 /// (the 1:8 ramp of the synthetic office: 6.5° against 7.1°), as the blend into the
 /// landings at its ends weighs much on a short run.
-pub fn trimmed_slopes(model: &pointenv::EnvironmentModel, region: u32) -> Option<SlopeFit> {
-    let g = model.region(region)?;
+pub fn trimmed_slopes(model: &dyn pointenv::Environment, region: u32) -> Option<SlopeFit> {
+    let g = model.region_plane(region)?;
     SlopeFit::of_region(model, region, g.gradient, TRIM, TRIM_SIDE)
 }
 
@@ -240,11 +240,13 @@ pub fn trimmed_slopes(model: &pointenv::EnvironmentModel, region: u32) -> Option
 fn route_runs(ctx: &Context) -> Vec<(Run, Option<f64>)> {
     let nodes: Vec<_> = ctx.audited_nodes().collect();
     let ramp_deg = slope_deg(ada2010::RUNNING_SLOPE) + tolerance::SLOPE_DEG;
+    let acc = ctx.model.accuracy();
     let owned = |r: u32| ctx.model.ramps().iter().any(|m| m.runs.iter().any(|x| x.region == r));
-    let sloped = |r: u32| ctx.model.region(r).is_some_and(|g| g.slope_deg > ramp_deg) && !owned(r);
+    let sloped =
+        |r: u32| ctx.model.region_plane(r).is_some_and(|g| g.slope_deg > ramp_deg) && !owned(r);
     let level_z = |i: usize| {
         let n = nodes[i];
-        ctx.model.region(n.region).map_or(n.position.z, |g| {
+        ctx.model.region_plane(n.region).map_or(n.position.z, |g| {
             if g.slope_deg <= ramp_deg {
                 g.plane_z(n.position.x, n.position.y)
             } else {
@@ -264,18 +266,19 @@ fn route_runs(ctx: &Context) -> Vec<(Run, Option<f64>)> {
         while i < nodes.len() && nodes[i].region == region {
             i += 1;
         }
-        let Some(g) = ctx.model.region(region) else { continue };
+        let Some(g) = ctx.model.region_plane(region) else { continue };
         let rise = (start > 0 && i < nodes.len()).then(|| (level_z(i) - level_z(start - 1)).abs());
         let fit = trimmed_slopes(ctx.model, region);
         let rise_u = |r: f64| {
             let (a, b) = (nodes[start - 1].position, nodes[i].position);
-            (r, ctx.place().rise(a, b, tolerance::HEIGHT_M))
+            (r, ctx.place().rise(a, b, ctx.model.accuracy().height_m))
         };
         let run = Run {
             element: format!("sloped region {region}"),
             slope_deg: fit.map_or(g.slope_deg, |f| f.running_deg),
-            u_slope_deg: slope_u(fit.map(|f| f.u_running_deg)),
-            cross_slope_deg: fit.map(|f| (f.cross_deg, slope_u(Some(f.u_cross_deg)))),
+            u_slope_deg: slope_u(fit.map(|f| f.u_running_deg), acc.slope_deg),
+            cross_slope_deg: fit
+                .map(|f| (f.cross_deg, slope_u(Some(f.u_cross_deg), acc.slope_deg))),
             rise_m: rise.map(rise_u),
             width_m: None,
             location: g.centroid,

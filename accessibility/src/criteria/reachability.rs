@@ -1,7 +1,7 @@
 //! Is the goal reached, and if not, where and why.
 
 use glam::DVec3;
-use pointenv::{EnvironmentModel, WalkSurface};
+use pointenv::Environment;
 
 use super::refusal::blockers;
 use super::Criterion;
@@ -28,7 +28,7 @@ pub struct StopDescription {
 /// Describes a walk's stop reason: where, on which stair riser, tread, landing or ramp run,
 /// and why. Read through serde so that stop reasons gait adds later are described without
 /// a change here.
-pub fn describe_stop(stop: &gait::StopReason, model: &EnvironmentModel) -> StopDescription {
+pub fn describe_stop(stop: &gait::StopReason, model: &dyn Environment) -> StopDescription {
     if let gait::StopReason::StepTooHigh { step, riser_m, at, limit_m } = *stop {
         let element = element_at(model, at);
         let which = element.as_ref().map(|e| format!("{e}: ")).unwrap_or_default();
@@ -74,7 +74,7 @@ const DROP_M: f64 = 0.05;
 /// (`probe`, at the stance floor's height): nothing the scan saw (an area no scanner
 /// covered: a rescan, not the building, would decide), a drop (an open edge), or a surface
 /// the sole does not fit on (too narrow, cluttered).
-fn no_foothold(model: &EnvironmentModel, step: usize, probe: DVec3) -> StopDescription {
+fn no_foothold(model: &dyn Environment, step: usize, probe: DVec3) -> StopDescription {
     let under = model.support_below(probe, DROP_M);
     let (at, why) = match under {
         None => (
@@ -110,12 +110,12 @@ fn no_foothold(model: &EnvironmentModel, step: usize, probe: DVec3) -> StopDescr
 
 /// The stair or ramp element at `at`: a riser whose nosing passes within 0.3 m on the plan
 /// (see [`riser_of`]), else the tread, landing or ramp run of the surface under it.
-fn element_at(model: &EnvironmentModel, at: DVec3) -> Option<String> {
+fn element_at(model: &dyn Environment, at: DVec3) -> Option<String> {
     if let Some((s, k)) = riser_of(model.stairs(), at) {
         return Some(format!("stair {s} riser {k}"));
     }
     // The highest surface under the point, a voxel of slack for a foot's edge on it.
-    let region = model.support_below(at, model.voxel_size())?.region;
+    let region = model.support_below(at, model.resolution_m())?.region;
     for s in model.stairs() {
         if let Some(k) = s.treads.iter().position(|&t| t == region) {
             return Some(format!("stair {} tread {k}", s.id));

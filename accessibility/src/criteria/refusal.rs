@@ -51,8 +51,9 @@ fn classify(ctx: &Context, e: &Edge) -> Option<Refused> {
         for ramp in model.ramps() {
             for (k, run) in ramp.runs.iter().enumerate() {
                 if e.regions.iter().any(|r| run.regions.contains(r) || run.region == *r) {
-                    let at =
-                        model.region(run.region).map_or_else(|| middle(ctx, e), |g| g.centroid);
+                    let at = model
+                        .region_plane(run.region)
+                        .map_or_else(|| middle(ctx, e), |g| g.centroid);
                     return Some(Refused::Run { ramp: ramp.id, run: k, at });
                 }
             }

@@ -2,7 +2,7 @@
 //! standard uncertainties of both.
 
 use glam::DVec2;
-use pointenv::EnvironmentModel;
+use pointenv::BuildingFeatures;
 
 /// Fewest points left after trimming for a fit. Chosen: 20, so that the residual's
 /// variance rests on 17 degrees of freedom.
@@ -30,22 +30,20 @@ impl SlopeFit {
     /// left to the method's floor ([`tolerance::SLOPE_DEG`](crate::rules::tolerance)).
     /// `None` for a zero direction or fewer than 20 points left.
     pub fn of_region(
-        model: &EnvironmentModel,
+        model: &(impl BuildingFeatures + ?Sized),
         region: u32,
         along: DVec2,
         trim_ends: f64,
         trim_sides: f64,
     ) -> Option<SlopeFit> {
-        let g = model.region(region)?;
         let dir = along.normalize_or_zero();
         if dir == DVec2::ZERO {
             return None;
         }
-        let q = model.q();
-        let pts: Vec<(f64, f64, f64)> = g
-            .points
+        let mut points = Vec::new();
+        model.region_points(region, &mut points);
+        let pts: Vec<(f64, f64, f64)> = points
             .iter()
-            .filter_map(|&i| q.get(i as usize))
             .map(|p| (p.truncate().dot(dir), dir.perp_dot(p.truncate()), p.z))
             .collect();
         let range = |f: fn(&(f64, f64, f64)) -> f64| {

@@ -28,6 +28,7 @@ impl Criterion for Slopes {
             return;
         }
         let ramp_deg = slope_deg(ada2010::RUNNING_SLOPE) + tolerance::SLOPE_DEG;
+        let acc = ctx.model.accuracy();
         let lim = ctx.limits();
         let mut steepest: Option<(f64, DVec3)> = None;
         let mut i = 0;
@@ -37,7 +38,7 @@ impl Criterion for Slopes {
             while i < nodes.len() && nodes[i].region == region {
                 i += 1;
             }
-            let Some(g) = ctx.model.region(region) else { continue };
+            let Some(g) = ctx.model.region_plane(region) else { continue };
             if g.slope_deg > ramp_deg {
                 continue;
             }
@@ -52,9 +53,8 @@ impl Criterion for Slopes {
             // The uncertainty of the region plane's slopes along and across the way: the
             // fit's own over the region's points, with the method's validated accuracy.
             let fit = SlopeFit::of_region(ctx.model, region, dir, 0.0, 0.0);
-            let u = |fit_u: Option<f64>| {
-                combine(&[tolerance::SLOPE_DEG / COVERAGE_K, fit_u.unwrap_or(0.0)])
-            };
+            let u =
+                |fit_u: Option<f64>| combine(&[acc.slope_deg / COVERAGE_K, fit_u.unwrap_or(0.0)]);
             let (u_running, u_cross) =
                 (u(fit.map(|f| f.u_running_deg)), u(fit.map(|f| f.u_cross_deg)));
             if steepest.is_none_or(|s| running > s.0) {

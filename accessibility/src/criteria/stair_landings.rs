@@ -2,7 +2,7 @@
 //! travel, within the flight's width.
 
 use glam::{DVec2, DVec3};
-use pointenv::{EnvironmentModel, Stair};
+use pointenv::{Environment, Stair};
 
 /// A landing at one end of a flight.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,7 +26,7 @@ pub struct StairLanding {
 /// farthest column, not the first gap), and an obstacle standing on the landing is not
 /// subtracted (the clear width criterion sees it). Empty for a stair without nosings or
 /// direction.
-pub fn landings(model: &EnvironmentModel, s: &Stair) -> Vec<StairLanding> {
+pub fn landings(model: &dyn Environment, s: &Stair) -> Vec<StairLanding> {
     let dir = s.direction.normalize_or_zero();
     let (Some(first), Some(last)) = (s.nosings.first(), s.nosings.last()) else {
         return Vec::new();
@@ -35,15 +35,17 @@ pub fn landings(model: &EnvironmentModel, s: &Stair) -> Vec<StairLanding> {
         return Vec::new();
     }
     let half = 0.5 * s.width_m;
-    let voxel = model.voxel_size();
+    let voxel = model.resolution_m();
     let mut out = Vec::new();
     for (end, region, nosing, sign) in
         [("bottom", s.bottom, first, -1.0), ("top", s.top, last, 1.0)]
     {
         let mid = (nosing.a + nosing.b) * 0.5;
         let origin = mid.truncate();
-        let beyond = model
-            .region_footprint(region)
+        let mut cells = Vec::new();
+        model.region_footprint(region, &mut cells);
+        let beyond = cells
+            .into_iter()
             .filter(|c| dir.perp_dot(*c - origin).abs() <= half)
             .map(|c| sign * dir.dot(c - origin))
             .filter(|d| *d > 0.0)
@@ -52,7 +54,7 @@ pub fn landings(model: &EnvironmentModel, s: &Stair) -> Vec<StairLanding> {
             continue;
         }
         let length_m = beyond + voxel * 0.5;
-        let z = model.region(region).map_or(mid.z, |r| r.height_m);
+        let z = model.region_plane(region).map_or(mid.z, |r| r.height_m);
         let at2 = origin + dir * (sign * 0.5 * length_m);
         out.push(StairLanding { end, length_m, at: DVec3::new(at2.x, at2.y, z) });
     }

@@ -2,13 +2,13 @@
 //! the clear width, the rise of the flight and the landings at its ends.
 
 use glam::{DVec2, DVec3};
-use pointenv::{EnvironmentModel, Stair};
+use pointenv::{Environment, Stair};
 
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, Bound, Finding, Severity};
 use crate::place::PlaceUncertainty;
-use crate::rules::{tolerance, Limit};
+use crate::rules::Limit;
 use crate::uncertainty::{combine, COVERAGE_K};
 
 /// Step edges closer than this (m, horizontally) belong to one flight when no stair is in
@@ -60,8 +60,9 @@ fn nosing_middle(s: &Stair, i: usize) -> Option<DVec3> {
 /// The flight of a model stair: its risers measured again surface by surface
 /// ([`stair_measure::riser`](super::stair_measure::riser)), the model's where a surface is
 /// too thinly scanned for that, and its goings, each with its uncertainty.
-pub fn flight_of_stair(model: &EnvironmentModel, s: &Stair) -> Flight {
+pub fn flight_of_stair(model: &dyn Environment, s: &Stair) -> Flight {
     let place = PlaceUncertainty::new(model);
+    let acc = model.accuracy();
     let mut buf = Vec::new();
     let risers = s
         .riser_heights_m
@@ -69,7 +70,7 @@ pub fn flight_of_stair(model: &EnvironmentModel, s: &Stair) -> Flight {
         .enumerate()
         .map(|(i, &h)| {
             let at = nosing_middle(s, i).unwrap_or(DVec3::ZERO);
-            let floor = tolerance::HEIGHT_M / COVERAGE_K;
+            let floor = acc.height_m / COVERAGE_K;
             match super::stair_measure::riser(model, s, i, &mut buf) {
                 Some((above, below)) => Measured {
                     value_m: above.z - below.z,
@@ -81,7 +82,7 @@ pub fn flight_of_stair(model: &EnvironmentModel, s: &Stair) -> Flight {
                         s.directions.get(i).copied().unwrap_or(s.direction).normalize_or_zero();
                     let step = (ahead * RISER_READ_M).extend(0.0);
                     let (above, below) = (at + step, at - step - DVec3::Z * h);
-                    let u = place.rise(above, below, tolerance::HEIGHT_M);
+                    let u = place.rise(above, below, acc.height_m);
                     Measured { value_m: h, at, uncertainty_m: u }
                 }
             }
@@ -92,11 +93,14 @@ pub fn flight_of_stair(model: &EnvironmentModel, s: &Stair) -> Flight {
         .iter()
         .enumerate()
         .map(|(i, &g)| {
-            let at =
-                s.treads.get(i).and_then(|&t| model.region(t)).map_or(DVec3::ZERO, |r| r.centroid);
+            let at = s
+                .treads
+                .get(i)
+                .and_then(|&t| model.region_plane(t))
+                .map_or(DVec3::ZERO, |r| r.centroid);
             // A going runs from its tread's nosing to the next one's.
             let (a, b) = (nosing_middle(s, i).unwrap_or(at), nosing_middle(s, i + 1).unwrap_or(at));
-            let u = place.going(a, b, s.width_m, tolerance::GOING_M);
+            let u = place.going(a, b, s.width_m, acc.going_m);
             Measured { value_m: g, at, uncertainty_m: u }
         })
         .collect();
@@ -183,7 +187,8 @@ fn flight_of_chain(
     mid: &dyn Fn(&routegraph::Edge) -> DVec3,
 ) -> Flight {
     let place = ctx.place();
-    let height = |r: u32| ctx.model.region(r).map(|r| r.height_m);
+    let acc = ctx.model.accuracy();
+    let height = |r: u32| ctx.model.region_plane(r).map(|r| r.height_m);
     let dir = (mid(chain[chain.len() - 1].1) - mid(chain[0].1)).truncate().normalize_or_zero();
     let risers = chain
         .iter()
@@ -192,27 +197,28 @@ fn flight_of_chain(
             let (h, u) = match (height(e.regions[0]), height(e.regions[1])) {
                 (Some(a), Some(b)) => {
                     let side = |z: f64| DVec3::new(at.x, at.y, z);
-                    ((a - b).abs(), place.rise(side(a), side(b), tolerance::HEIGHT_M))
+                    ((a - b).abs(), place.rise(side(a), side(b), acc.height_m))
                 }
-                _ => (e.step_m, place.rise(at, at, tolerance::HEIGHT_M)),
+                _ => (e.step_m, place.rise(at, at, acc.height_m)),
             };
             Measured { value_m: h, at, uncertainty_m: u }
         })
         .collect();
     // Treads: the regions between consecutive risers.
-    let voxel = ctx.model.voxel_size();
+    let voxel = ctx.model.resolution_m();
     let mut goings = Vec::new();
     for w in chain.windows(2) {
         let shared = w[0].1.regions.iter().find(|r| w[1].1.regions.contains(r));
         if let (Some(&t), true) = (shared, dir != DVec2::ZERO) {
-            let (lo, hi) = ctx
-                .model
-                .region_footprint(t)
+            let mut cells = Vec::new();
+            ctx.model.region_footprint(t, &mut cells);
+            let (lo, hi) = cells
+                .into_iter()
                 .map(|c| c.dot(dir))
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
             if lo.is_finite() {
-                let at = ctx.model.region(t).map_or(mid(w[0].1), |r| r.centroid);
-                let u = place.length(mid(w[0].1), mid(w[1].1), tolerance::LENGTH_M);
+                let at = ctx.model.region_plane(t).map_or(mid(w[0].1), |r| r.centroid);
+                let u = place.length(mid(w[0].1), mid(w[1].1), acc.length_m);
                 goings.push(Measured { value_m: hi - lo + voxel, at, uncertainty_m: u });
             }
         }
@@ -368,9 +374,10 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
     let lim = ctx.limits();
     let name = format!("stair {}", s.id);
     let place = ctx.place();
+    let acc = ctx.model.accuracy();
     let at = nosing_middle(s, s.nosings.len() / 2).unwrap_or(DVec3::ZERO);
     if s.width_m.is_finite() && s.width_m > 0.0 {
-        let u = place.width(at, tolerance::WIDTH_M);
+        let u = place.width(at, acc.width_m);
         for (limit, guidance) in
             [(Some(&lim.stair_width), false), (lim.guidance_stair_width.as_ref(), true)]
         {
@@ -414,7 +421,7 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
         end(0, -1.0).map(|p| p - DVec3::Z * first_riser),
         end(s.nosings.len().saturating_sub(1), 1.0),
     );
-    let u_rise = place.rise(bottom.unwrap_or(at), top.unwrap_or(at), tolerance::HEIGHT_M);
+    let u_rise = place.rise(bottom.unwrap_or(at), top.unwrap_or(at), acc.height_m);
     if let Some(sev) = judge(rise, l.value, Bound::AtMost, COVERAGE_K * u_rise) {
         out.push(
             Finding::against(
@@ -437,7 +444,7 @@ fn judge_stair_geometry(ctx: &Context, s: &Stair, out: &mut Vec<Finding>) {
     let need = lim.landing_of_stair(s.width_m);
     let l = &lim.stair_landing_length;
     for landing in super::stair_landings::landings(ctx.model, s) {
-        let u = place.width(landing.at, tolerance::LENGTH_M);
+        let u = place.width(landing.at, acc.length_m);
         if let Some(sev) = judge(landing.length_m, need, Bound::AtLeast, COVERAGE_K * u) {
             out.push(
                 Finding::against(

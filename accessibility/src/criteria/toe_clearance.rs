@@ -2,7 +2,6 @@
 
 use dhm::WorldTransforms;
 use glam::DVec3;
-use pointenv::WalkSurface;
 
 use super::Criterion;
 use crate::context::Context;
@@ -73,7 +72,7 @@ impl Criterion for ToeClearance {
         )
         .with_element(format!("step {step}"))
         // The surface under the toe as the scan resolves it; the toe itself is simulated.
-        .with_uncertainty(ctx.place().height(at, crate::rules::tolerance::HEIGHT_M));
+        .with_uncertainty(ctx.place().height(at, ctx.model.accuracy().height_m));
         if clear < -CONTACT_TOLERANCE_M {
             f.severity = Severity::Warning;
             f.limit = Some(0.0);

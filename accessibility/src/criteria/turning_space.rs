@@ -1,13 +1,11 @@
 //! Turning space at the route's ends and corners.
 
 use glam::DVec3;
-use pointenv::{ObstacleQuery, WalkSurface};
 
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, Bound, Finding, Severity};
 use crate::profile::ProfileKind;
-use crate::rules::tolerance;
 use crate::uncertainty::COVERAGE_K;
 
 /// A corner: the trajectory turns by more than this (degrees) within two points either
@@ -92,7 +90,7 @@ impl Criterion for TurningSpace {
         let chair = ctx.profile.kind == ProfileKind::Wheelchair;
         for (p, what) in turning_places(ctx) {
             let d = free_diameter(ctx, p);
-            let u = ctx.place().width(p, tolerance::WIDTH_M);
+            let u = ctx.place().width(p, ctx.model.accuracy().width_m);
             // A diameter the scan cannot decide is reported as a figure, as one that passes.
             let missed = judge(d, l.value, Bound::AtLeast, COVERAGE_K * u)
                 .filter(|s| *s == Severity::Violation);

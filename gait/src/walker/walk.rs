@@ -24,7 +24,7 @@ impl Walker {
     /// As [`walk_with`](Self::walk_with).
     pub fn walk(
         &self,
-        surface: &impl WalkSurface,
+        surface: &dyn WalkSurface,
         trajectory: &[DVec3],
         options: &WalkOptions,
     ) -> Result<Walk> {

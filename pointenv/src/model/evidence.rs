@@ -8,7 +8,7 @@ use glam::{DVec2, DVec3};
 
 use super::{EnvironmentModel, PointClass};
 use crate::fit::LocalPlane;
-use crate::query::{ScanQuality, SurfaceColumn, SurfaceEvidence};
+use crate::query::{MeasureAccuracy, ScanQuality, SurfaceColumn, SurfaceEvidence};
 
 /// Half the height band around `at.z` read by [`SurfaceEvidence::scan_quality`] (m).
 /// Chosen: a tenth of a metre takes the floor and steps below the route graph's step
@@ -128,6 +128,12 @@ impl SurfaceEvidence for EnvironmentModel {
             voxel_m: g.size,
             column_m: g.size,
         })
+    }
+
+    /// [`MeasureAccuracy::SCAN`], its lengths to half this model's voxel (the footprint's
+    /// resolution; 25 mm at the default 5 cm).
+    fn accuracy(&self) -> MeasureAccuracy {
+        MeasureAccuracy { length_m: 0.5 * self.voxel_size(), ..MeasureAccuracy::SCAN }
     }
 }
 

@@ -1,9 +1,13 @@
-//! [`WalkSurface`] and [`ObstacleQuery`] for the built model.
+//! [`WalkSurface`], [`ObstacleQuery`] and [`BuildingFeatures`] for the built model.
 
 use glam::{DVec2, DVec3};
 
 use super::{EnvironmentModel, PointClass};
-use crate::query::{Cylinder, ObstacleQuery, RegionHit, Support, SurfaceSample, WalkSurface};
+use crate::model::{Ramp, Stair};
+use crate::query::{
+    BuildingFeatures, Cylinder, ObstacleQuery, RegionHit, RegionId, RegionPlane, Support,
+    SurfaceSample, WalkSurface,
+};
 
 impl WalkSurface for EnvironmentModel {
     fn regions_in_cylinder(&self, cyl: &Cylinder) -> Vec<RegionHit> {
@@ -127,5 +131,33 @@ impl ObstacleQuery for EnvironmentModel {
 
     fn segment_clearance(&self, a: DVec3, b: DVec3, max_radius: f64) -> f64 {
         self.obstacle_grid.segment_clearance(a, b, max_radius)
+    }
+}
+
+impl BuildingFeatures for EnvironmentModel {
+    fn stairs(&self) -> &[Stair] {
+        &self.stairs
+    }
+
+    fn ramps(&self) -> &[Ramp] {
+        &self.ramps
+    }
+
+    fn region_plane(&self, id: RegionId) -> Option<RegionPlane> {
+        self.region(id).map(RegionPlane::from)
+    }
+
+    fn region_footprint(&self, id: RegionId, out: &mut Vec<DVec2>) {
+        out.extend(EnvironmentModel::region_footprint(self, id));
+    }
+
+    fn region_points(&self, id: RegionId, out: &mut Vec<DVec3>) {
+        if let Some(r) = self.region(id) {
+            out.extend(r.points.iter().filter_map(|&i| self.q.get(i as usize)));
+        }
+    }
+
+    fn resolution_m(&self) -> f64 {
+        self.voxel_size()
     }
 }

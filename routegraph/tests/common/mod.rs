@@ -3,7 +3,10 @@
 #![allow(dead_code)]
 
 use glam::{DVec2, DVec3};
-use pointenv::{Cylinder, ObstacleQuery, RegionHit, RegionId, Support, SurfaceSample, WalkSurface};
+use pointenv::{
+    BuildingFeatures, Cylinder, ObstacleQuery, RegionHit, RegionId, Support, SurfaceSample,
+    WalkSurface,
+};
 
 /// A walkable rectangle, `z = z0 + grad · (xy - min)`.
 #[derive(Debug, Clone, Copy)]
@@ -69,6 +72,13 @@ impl BoxWorld {
         self.blocks.push(Block::new((x0 - t, y1, z), (x1 + t, y1 + t, z + h)));
         self.blocks.push(Block::new((x0 - t, y0, z), (x0, y1, z + h)));
         self.blocks.push(Block::new((x1, y0, z), (x1 + t, y1, z + h)));
+    }
+}
+
+/// No stairs or ramps: boxes only, exact.
+impl BuildingFeatures for BoxWorld {
+    fn resolution_m(&self) -> f64 {
+        0.0
     }
 }
 
