@@ -7,8 +7,10 @@
 //! Each measure has two parts (GUM, JCGM 100:2008 §4.2–4.3: type A from the data, type B
 //! from what is known of the method):
 //!
-//! * the **method's floor**: half the validated accuracy of [`tolerance`] (read as `2u`),
-//!   what the model gets wrong on a clean scan (mixed columns at nosings, clearance
+//! * the **method's floor**: half the environment's validated accuracy
+//!   ([`SurfaceEvidence::accuracy`], read as `2u`;
+//!   for a scan, [`MeasureAccuracy::SCAN`](pointenv::MeasureAccuracy::SCAN)), what the
+//!   model gets wrong on a clean scan (mixed columns at nosings, clearance
 //!   cylinders on a lattice);
 //! * the **scan's part** at the place:
 //!   * a surface's height is the mean of its scanned columns within

@@ -58,7 +58,7 @@ fn nosing_middle(s: &Stair, i: usize) -> Option<DVec3> {
 }
 
 /// The flight of a model stair: its risers measured again surface by surface
-/// ([`stair_measure::riser`](super::stair_measure::riser)), the model's where a surface is
+/// (from the treads' own columns), the model's where a surface is
 /// too thinly scanned for that, and its goings, each with its uncertainty.
 pub fn flight_of_stair(model: &dyn Environment, s: &Stair) -> Flight {
     let place = PlaceUncertainty::new(model);
