@@ -5,10 +5,14 @@
 //! uncertainty leaves room, and its ±2u must cover the true lip in at least 90 % of cases,
 //! wherever along the run the model's run end lies (up to 5 cm off the true junction).
 
+mod common;
+
 use accessibility::criteria::fit_lip;
 use accessibility::{verdict, Bound, Verdict, COVERAGE_K};
 use glam::{DVec2, DVec3};
 use pointenv::{EnvironmentBuilder, EnvironmentModel, PointCloud};
+
+use common::Rng;
 
 /// ADA 2010 303.2: 1/4 inch.
 const LIMIT_M: f64 = 0.00635;
@@ -16,25 +20,6 @@ const LIMIT_M: f64 = 0.00635;
 const JUNCTION_X: f64 = 1.5;
 const LEN_X: f64 = 3.0;
 const LEN_Y: f64 = 1.4;
-
-/// SplitMix64, for reproducible scans.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u1, u2) = (1.0 - self.unit(), self.unit());
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-}
 
 #[derive(Debug, Clone, Copy)]
 struct Junction {
