@@ -316,9 +316,10 @@ pub trait BuildingFeatures {
         let _ = (id, out);
     }
 
-    /// The size of the smallest cell the environment resolves (m): a scan's voxel; for an
-    /// exact surface, the spacing it answers [`WalkSurface`]'s counts on. Criteria use it
-    /// as the least distance two measured places can be apart.
+    /// The size of the smallest cell the environment resolves (m, ≥ 0): a scan's voxel; for
+    /// an exact surface, the spacing it answers [`WalkSurface`]'s counts on (or 0). Criteria
+    /// use it as the least distance two measured places can be apart (a footprint's cell
+    /// added to the lengths measured across it).
     fn resolution_m(&self) -> f64;
 }
 

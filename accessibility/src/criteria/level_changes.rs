@@ -239,7 +239,10 @@ fn merge(mut v: Vec<SurfaceChange>) -> Vec<SurfaceChange> {
 pub fn route_samples(ctx: &Context) -> Vec<RouteSample> {
     let Some(plan) = ctx.plan else { return Vec::new() };
     let pts = &plan.trajectory.points;
-    let step = 2.0 * ctx.model.resolution_m();
+    // Every two columns; an exact surface that reports no column size is sampled every
+    // 5 cm (chosen: the model's default column), never in zero steps.
+    let column = ctx.model.column_size();
+    let step = 2.0 * if column > 0.0 && column.is_finite() { column } else { 0.05 };
     let treads: Vec<u32> = ctx.model.stairs().iter().flat_map(|s| s.treads.clone()).collect();
     // 1:20 (ADA 405.1) plus the slope tolerance of the plane fits.
     let ramp_deg = crate::finding::slope_deg(crate::rules::ada2010::RUNNING_SLOPE)
