@@ -32,8 +32,6 @@
 //!    surface (the trajectory keeps within it); the connected components; and the
 //!    landmark distances that sharpen the search's heuristic.
 
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::time::Instant;
 
 use glam::{DVec2, DVec3};
@@ -49,6 +47,7 @@ use crate::error::{Error, Result};
 use crate::graph::{Edge, EdgeKind, GraphStats, Node, NodeId, RouteGraph, StairInfo};
 use crate::grid::NodeGrid;
 use crate::landmarks::Landmarks;
+use crate::shortest::{shortest_paths, Settle};
 use crate::standing::{self, SAME_SURFACE_M as SAME};
 
 /// Parameters of the graph build. Every field has a documented default suited to indoor
@@ -1007,20 +1006,6 @@ fn adjacency(n: usize, edges: &[Edge]) -> (Vec<u32>, Vec<(NodeId, u32)>) {
     (start, adj)
 }
 
-#[derive(PartialEq)]
-struct Item(f64, NodeId);
-impl Eq for Item {}
-impl Ord for Item {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
-}
-impl PartialOrd for Item {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-
 /// The nodes sampled at lattice position `at`.
 fn lattice_node<'a>(
     nodes: &'a [Node],
@@ -1046,7 +1031,6 @@ fn margins(g: &mut RouteGraph, lattice: &[DVec2]) {
     let step_min = g.params.step_min_m;
     let n = g.nodes.len();
     let mut dist = vec![f64::INFINITY; n];
-    let mut heap = BinaryHeap::new();
     const AROUND: [(f64, f64); 8] = [
         (1.0, 0.0),
         (1.0, 1.0),
@@ -1076,29 +1060,20 @@ fn margins(g: &mut RouteGraph, lattice: &[DVec2]) {
             })
         })
         .collect();
-    for (v, &e) in edge.iter().enumerate() {
-        if e {
-            dist[v] = 0.0;
-            heap.push(Item(0.0, v as NodeId));
-        }
-    }
-    while let Some(Item(d, v)) = heap.pop() {
-        if d > dist[v as usize] || d > cap {
-            continue;
-        }
-        for &(m, e) in g.half_edges(v) {
+    let on_edge = (0..n as NodeId).filter(|&v| edge[v as usize]);
+    shortest_paths(
+        &mut dist,
+        on_edge,
+        |_| 0.0,
+        |_, d| if d > cap { Settle::Skip } else { Settle::Expand },
+        |v| g.half_edges(v).iter().copied(),
+        |_, _, e| {
             let e = &g.edges[e as usize];
-            if e.kind == EdgeKind::Step {
-                continue;
-            }
-            let run = (e.length_m * e.length_m - e.rise_m * e.rise_m).max(0.0).sqrt();
-            let nd = d + run;
-            if nd < dist[m as usize] {
-                dist[m as usize] = nd;
-                heap.push(Item(nd, m));
-            }
-        }
-    }
+            (e.kind != EdgeKind::Step)
+                .then(|| (e.length_m * e.length_m - e.rise_m * e.rise_m).max(0.0).sqrt())
+        },
+        |_, _, _| {},
+    );
     for (node, d) in g.nodes.iter_mut().zip(dist) {
         node.margin_m = (d + 0.5 * s).min(cap);
     }

@@ -10,13 +10,11 @@
 //! cost models that never take one ([`RouteCost::takes_steps`](crate::RouteCost)): their
 //! way up is the ramp, and the first table would keep pointing them at the stair.
 
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-
 use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::graph::{EdgeKind, NodeId, RouteGraph};
+use crate::shortest::{shortest_paths, Settle};
 
 /// The landmark tables: `dist[v * count + k]` is the distance from landmark k to node v
 /// over every edge, `level[..]` the same over the edges that are not steps (for cost
@@ -127,28 +125,20 @@ impl Landmarks {
 fn lengths_from(start: &[u32], half: &[(NodeId, f64, bool)], s: NodeId, level: bool) -> Vec<f64> {
     let n = start.len().saturating_sub(1);
     let mut dist = vec![f64::INFINITY; n];
-    let mut heap = BinaryHeap::new();
     if (s as usize) >= n {
         return dist;
     }
-    dist[s as usize] = 0.0;
-    heap.push(Reverse((0f64.to_bits(), s)));
-    while let Some(Reverse((d, v))) = heap.pop() {
-        let d = f64::from_bits(d);
-        if d > dist[v as usize] {
-            continue;
-        }
-        let range = start[v as usize] as usize..start[v as usize + 1] as usize;
-        for &(m, len, step) in &half[range] {
-            if level && step {
-                continue;
-            }
-            let nd = d + len;
-            if nd < dist[m as usize] {
-                dist[m as usize] = nd;
-                heap.push(Reverse((nd.to_bits(), m)));
-            }
-        }
-    }
+    shortest_paths(
+        &mut dist,
+        [s],
+        |_| 0.0,
+        |_, _| Settle::Expand,
+        |v| {
+            let range = start[v as usize] as usize..start[v as usize + 1] as usize;
+            half[range].iter().map(|&(m, len, step)| (m, (len, step)))
+        },
+        |_, _, (len, step)| (!(level && step)).then_some(len),
+        |_, _, _| {},
+    );
     dist
 }

@@ -55,6 +55,7 @@ pub mod graph;
 mod grid;
 mod landmarks;
 pub mod search;
+mod shortest;
 mod standing;
 pub mod summary;
 pub mod svg;

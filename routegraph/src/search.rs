@@ -1,7 +1,6 @@
 //! Route search on G_N: snapping the ends onto the graph, A*, and explaining a failure.
 
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, VecDeque};
+use std::collections::VecDeque;
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -9,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::cost::RouteCost;
 use crate::error::{Endpoint, Error, Result};
 use crate::graph::{Edge, EdgeId, EdgeKind, Node, NodeId, RouteGraph};
+use crate::shortest::{shortest_paths, Settle};
 
 /// Options of a route search.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -93,40 +93,21 @@ pub(crate) fn astar<C: RouteCost + ?Sized>(
     };
     let mut dist = vec![f64::INFINITY; n];
     let mut prev: Vec<(NodeId, EdgeId)> = vec![(NodeId::MAX, EdgeId::MAX); n];
-    let mut closed = vec![false; n];
-    // Keys are non-negative floats, which order like their bit patterns.
-    let mut heap: BinaryHeap<Reverse<(u64, NodeId)>> = BinaryHeap::new();
-    dist[s as usize] = 0.0;
-    heap.push(Reverse((h(s).to_bits(), s)));
-    while let Some(Reverse((_, v))) = heap.pop() {
-        if std::mem::replace(&mut closed[v as usize], true) {
-            continue;
-        }
-        if v == t {
-            break;
-        }
-        let d = dist[v as usize];
-        for &(m, e) in g.half_edges(v) {
-            if closed[m as usize] || !cost.node_ok(&g.nodes[m as usize]) {
-                continue;
+    shortest_paths(
+        &mut dist,
+        [s],
+        h,
+        |v, _| if v == t { Settle::Stop } else { Settle::Expand },
+        |v| g.half_edges(v).iter().copied(),
+        |v, m, e| {
+            if !cost.node_ok(&g.nodes[m as usize]) {
+                return None;
             }
             let edge = &g.edges[e as usize];
-            let Some(c) = cost.edge_cost(edge, edge.rise_from(v)) else { continue };
-            if !(c >= 0.0) || !c.is_finite() {
-                continue;
-            }
-            let nd = d + c;
-            if nd < dist[m as usize] {
-                let f = nd + h(m);
-                if !f.is_finite() {
-                    continue; // the landmarks say the goal cannot be reached from there
-                }
-                dist[m as usize] = nd;
-                prev[m as usize] = (v, e);
-                heap.push(Reverse((f.to_bits(), m)));
-            }
-        }
-    }
+            cost.edge_cost(edge, edge.rise_from(v))
+        },
+        |m, v, e| prev[m as usize] = (v, e),
+    );
     if !dist[t as usize].is_finite() {
         return None;
     }
