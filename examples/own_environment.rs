@@ -283,7 +283,7 @@ impl BuildingFeatures for StepsBuilding {
 
 /// A route cost of the tool's own: the adult's, counting how often the search asks it.
 pub struct CountingCost {
-    inner: routegraph::Profile,
+    inner: routegraph::RouteProfile,
     /// Edges costed so far.
     pub calls: Arc<AtomicUsize>,
 }
@@ -292,7 +292,7 @@ impl CountingCost {
     /// The adult's cost, and the counter of its calls.
     pub fn adult() -> (CountingCost, Arc<AtomicUsize>) {
         let calls = Arc::new(AtomicUsize::new(0));
-        (CountingCost { inner: routegraph::Profile::adult(), calls: calls.clone() }, calls)
+        (CountingCost { inner: routegraph::RouteProfile::adult(), calls: calls.clone() }, calls)
     }
 }
 

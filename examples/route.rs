@@ -16,7 +16,7 @@ use glam::DVec3;
 use scanwalk::pointenv::io::{read_cloud, ReadOptions};
 use scanwalk::pointenv::{synth, EnvironmentBuilder};
 use scanwalk::routegraph::{
-    self, plan_route, GraphParams, Plan, PlanOptions, Profile, RouteGraph, RouteSummary,
+    self, plan_route, GraphParams, Plan, PlanOptions, RouteGraph, RouteProfile, RouteSummary,
 };
 use scanwalk::scenario::far_apart_roomy_places;
 
@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let Some((a, b)) = far_apart_roomy_places(&graph, 0.4) else {
         return Err("no room to walk in the scan".into());
     };
-    let walker = Profile::adult();
+    let walker = RouteProfile::adult();
     let plan = timed("real scan: route + trajectory", || {
         plan_route(&model, &graph, a, b, &walker, &opts)
     })?;
@@ -59,8 +59,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let place = |name: &str| DVec3::from_array(truth.places[name]);
     let (entrance, top) = (place("entrance"), place("top"));
     for (profile, file) in [
-        (Profile::adult(), "route_office_walker"),
-        (Profile::wheelchair(), "route_office_wheelchair"),
+        (RouteProfile::adult(), "route_office_walker"),
+        (RouteProfile::wheelchair(), "route_office_wheelchair"),
     ] {
         let result = timed(&format!("office: {} entrance → top", profile.name), || {
             plan_route(&model, &graph, entrance, top, &profile, &opts)
@@ -83,7 +83,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 
     // 3. What the wheelchair user cannot reach: room_s2 behind its 0.75 m door.
-    match graph.route(place("corridor_g"), place("room_s2"), &Profile::wheelchair(), &opts.search) {
+    match graph.route(
+        place("corridor_g"),
+        place("room_s2"),
+        &RouteProfile::wheelchair(),
+        &opts.search,
+    ) {
         Ok(r) => println!("wheelchair into room_s2: {:.1} m (unexpected)", r.length_m),
         Err(e) => println!("wheelchair into room_s2: {e}"),
     }

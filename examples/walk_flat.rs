@@ -97,7 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 2. The body and its walker.
     let body = Body::new(stature, sex, None)?;
     let walker = Walker::with_bundled(body, speed)?;
-    let p = walker.profile();
+    let p = walker.gait();
     println!(
         "walker: {stature:.2} m {sex:?}, {speed:?}: step {:.2} m, {:.2} s a step, {:.2} m/s",
         p.step_length(),

@@ -23,7 +23,7 @@ use dhm::{Body, Pose, Sex};
 use gait::{Speed, Walk, WalkOptions, Walker};
 use glam::{DVec2, DVec3};
 use pointenv::{EnvironmentBuilder, EnvironmentModel};
-use routegraph::{plan_route, GraphParams, PlanOptions, Profile, RouteGraph};
+use routegraph::{plan_route, GraphParams, PlanOptions, RouteGraph, RouteProfile};
 
 /// A stick picture every this many steps.
 const STEPS_PER_PICTURE: usize = 3;
@@ -80,10 +80,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let options =
         WalkOptions { step_scales: vec![1.0, 0.8, 0.6, 0.4, 0.25, 0.15], ..WalkOptions::default() };
     // Up the ramp the walker avoids steps (the stair beside it is shorter).
-    let step_free = Profile { name: "adult, no steps".into(), max_step_m: 0.0, ..Profile::adult() };
+    let step_free =
+        RouteProfile { name: "adult, no steps".into(), max_step_m: 0.0, ..RouteProfile::adult() };
     let walks = [
-        ("stair_up", "stair_bottom", "stair_top", Profile::adult()),
-        ("stair_down", "stair_top", "stair_bottom", Profile::adult()),
+        ("stair_up", "stair_bottom", "stair_top", RouteProfile::adult()),
+        ("stair_down", "stair_top", "stair_bottom", RouteProfile::adult()),
         ("ramp_up", "ramp_bottom", "ramp_top", step_free),
     ];
     for (name, from, to, route_profile) in walks {

@@ -15,7 +15,7 @@ use scanwalk::dhm::{Body, Sex};
 use scanwalk::gait::{Speed, WalkOptions, Walker};
 use scanwalk::glam::{DVec2, DVec3};
 use scanwalk::pointenv::WalkSurface;
-use scanwalk::routegraph::{plan_route, GraphParams, PlanOptions, Profile, RouteGraph};
+use scanwalk::routegraph::{plan_route, GraphParams, PlanOptions, RouteGraph, RouteProfile};
 
 /// The risers of the walking test (m): within every rule set.
 const RISER: f64 = 0.17;
@@ -37,7 +37,7 @@ fn a_tools_own_building_is_routed_and_walked_through_the_public_traits() {
             &graph,
             start.extend(0.0),
             goal,
-            &Profile::adult(),
+            &RouteProfile::adult(),
             &PlanOptions::default(),
         )
         .unwrap_or_else(|e| panic!("from {start}: {e}"));

@@ -405,8 +405,9 @@ impl Evaluator {
             .edges()
             .iter()
             .fold((0.0f64, 0.0f64), |(s, g), e| (s.max(e.step_m), g.max(e.grade)));
-        let plan =
-            |p: &routegraph::Profile| plan_route(model, graph, from, to, p, &self.plan_options);
+        let plan = |p: &routegraph::RouteProfile| {
+            plan_route(model, graph, from, to, p, &self.plan_options)
+        };
         // Slopes first, then steps too: a way by a ramp too steep is nearer what the body
         // can do than a way up a step (a wheelchair user refused by a 1:8 ramp is told of
         // the ramp, not of the platform's edge beside it).

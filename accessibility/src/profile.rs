@@ -88,7 +88,7 @@ pub struct Profile {
     /// The route graph profile it routes with. For a walking profile its `max_step_m` is
     /// the body's step capacity ([`max_step_m`](Self::max_step_m)), never a rule set's
     /// limit: rules decide findings, not whether a route exists.
-    pub route: routegraph::Profile,
+    pub route: routegraph::RouteProfile,
 }
 
 impl Profile {
@@ -106,7 +106,7 @@ impl Profile {
             stair_pattern: StairPattern::StepOver,
             walks: true,
             footprint_m: None,
-            route: routegraph::Profile::adult(),
+            route: routegraph::RouteProfile::adult(),
         }
         .with_body_step()
     }
@@ -129,7 +129,10 @@ impl Profile {
             speed: Speed::Slow,
             max_turn_deg: ELDERLY_MAX_TURN_DEG,
             stair_pattern: StairPattern::StepTo,
-            route: routegraph::Profile { name: "elderly".into(), ..routegraph::Profile::adult() },
+            route: routegraph::RouteProfile {
+                name: "elderly".into(),
+                ..routegraph::RouteProfile::adult()
+            },
             ..Profile::adult()
         }
         .with_body_step()
@@ -143,10 +146,10 @@ impl Profile {
             kind: ProfileKind::Child,
             stature_m: CHILD_STATURE_M,
             age: AgeGroup::Child,
-            route: routegraph::Profile {
+            route: routegraph::RouteProfile {
                 name: "child".into(),
                 half_width_m: CHILD_HALF_WIDTH_M,
-                ..routegraph::Profile::adult()
+                ..routegraph::RouteProfile::adult()
             },
             ..Profile::adult()
         }
@@ -161,7 +164,7 @@ impl Profile {
             kind: ProfileKind::Wheelchair,
             walks: false,
             footprint_m: Some(WHEELCHAIR_FOOTPRINT_M),
-            route: routegraph::Profile::wheelchair(),
+            route: routegraph::RouteProfile::wheelchair(),
             ..Profile::adult()
         }
     }
@@ -253,8 +256,8 @@ impl Profile {
 
     /// The route graph profile to route with: [`route`](Self::route) with the body's
     /// largest step ([`max_step_m`](Self::max_step_m)).
-    pub fn route_profile(&self) -> routegraph::Profile {
-        routegraph::Profile { max_step_m: self.max_step_m(), ..self.route.clone() }
+    pub fn route_profile(&self) -> routegraph::RouteProfile {
+        routegraph::RouteProfile { max_step_m: self.max_step_m(), ..self.route.clone() }
     }
 
     /// The width the profile needs (m): the footprint's width, or twice the route

@@ -74,7 +74,7 @@ fn an_empty_plan_is_an_error() {
         &g,
         DVec3::new(0.5, 1.0, 0.0),
         DVec3::new(3.5, 1.0, 0.0),
-        &routegraph::Profile::adult(),
+        &routegraph::RouteProfile::adult(),
         &Default::default(),
     )
     .expect("plan");

@@ -27,7 +27,7 @@ pub enum Sex {
 
 /// A body segment of the Dumas 2007 table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-pub enum Segment {
+pub enum SegmentKind {
     /// Head and neck, C7/T1 to the head vertex.
     HeadNeck,
     /// Thorax (whole trunk above the pelvis), L5/S1 to C7/T1.
@@ -49,18 +49,18 @@ pub enum Segment {
     Foot,
 }
 
-impl Segment {
-    fn parse(s: &str) -> Option<Segment> {
+impl SegmentKind {
+    fn parse(s: &str) -> Option<SegmentKind> {
         Some(match s {
-            "HeadNeck" => Segment::HeadNeck,
-            "Thorax" => Segment::Thorax,
-            "Arm" => Segment::Arm,
-            "Forearm" => Segment::Forearm,
-            "Hand" => Segment::Hand,
-            "Pelvis" => Segment::Pelvis,
-            "Thigh" => Segment::Thigh,
-            "Leg" => Segment::Leg,
-            "Foot" => Segment::Foot,
+            "HeadNeck" => SegmentKind::HeadNeck,
+            "Thorax" => SegmentKind::Thorax,
+            "Arm" => SegmentKind::Arm,
+            "Forearm" => SegmentKind::Forearm,
+            "Hand" => SegmentKind::Hand,
+            "Pelvis" => SegmentKind::Pelvis,
+            "Thigh" => SegmentKind::Thigh,
+            "Leg" => SegmentKind::Leg,
+            "Foot" => SegmentKind::Foot,
             _ => return None,
         })
     }
@@ -91,7 +91,7 @@ impl Gyration {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SegmentRow {
     /// The segment.
-    pub segment: Segment,
+    pub segment: SegmentKind,
     /// `false` for the primary `Dumas2007` definition, `true` for `Dumas2007Alt`.
     pub alternative: bool,
     /// Proximal landmark of the length.
@@ -120,7 +120,7 @@ impl SegmentRow {
     ///
     /// ```
     /// let t = dhm::DumasTable::bundled();
-    /// let thigh = t.row(dhm::Segment::Thigh, dhm::Sex::Male, false).unwrap();
+    /// let thigh = t.row(dhm::SegmentKind::Thigh, dhm::Sex::Male, false).unwrap();
     /// let i = thigh.inertia_tensor(10.0, 0.43);
     /// assert!(i.x_axis.x > 0.0);
     /// ```
@@ -185,7 +185,7 @@ impl DumasTable {
             if f.len() != 17 {
                 return Err(err(n, format!("expected 17 columns, found {}", f.len())));
             }
-            let segment = Segment::parse(f[0])
+            let segment = SegmentKind::parse(f[0])
                 .ok_or_else(|| err(n, format!("unknown segment `{}`", f[0])))?;
             let alternative = match f[1] {
                 "Dumas2007" => false,
@@ -246,7 +246,7 @@ impl DumasTable {
 
     /// The row of a segment and sex; `alternative` selects the `Dumas2007Alt` definition
     /// (present for Thorax, Hand, Pelvis and Foot).
-    pub fn row(&self, segment: Segment, sex: Sex, alternative: bool) -> Option<&SegmentRow> {
+    pub fn row(&self, segment: SegmentKind, sex: Sex, alternative: bool) -> Option<&SegmentRow> {
         self.rows
             .iter()
             .find(|r| r.segment == segment && r.sex == sex && r.alternative == alternative)
@@ -261,7 +261,7 @@ mod tests {
     fn bundled_table_parses_with_imaginary_products() {
         let t = DumasTable::parse(DUMAS_2007_CSV).unwrap();
         assert_eq!(t.rows().len(), 26);
-        let head = t.row(Segment::HeadNeck, Sex::Female, false).unwrap();
+        let head = t.row(SegmentKind::HeadNeck, Sex::Female, false).unwrap();
         assert_eq!(head.length, 0.253);
         assert!(head.gyration[3].imaginary);
         assert!((head.gyration[3].signed_square() + 0.04 * 0.04).abs() < 1e-15);
@@ -272,15 +272,15 @@ mod tests {
         // Relative masses add up to (about) one per sex.
         for sex in [Sex::Female, Sex::Male] {
             let m: f64 = [
-                (Segment::HeadNeck, 1.0),
-                (Segment::Thorax, 1.0),
-                (Segment::Pelvis, 1.0),
-                (Segment::Arm, 2.0),
-                (Segment::Forearm, 2.0),
-                (Segment::Hand, 2.0),
-                (Segment::Thigh, 2.0),
-                (Segment::Leg, 2.0),
-                (Segment::Foot, 2.0),
+                (SegmentKind::HeadNeck, 1.0),
+                (SegmentKind::Thorax, 1.0),
+                (SegmentKind::Pelvis, 1.0),
+                (SegmentKind::Arm, 2.0),
+                (SegmentKind::Forearm, 2.0),
+                (SegmentKind::Hand, 2.0),
+                (SegmentKind::Thigh, 2.0),
+                (SegmentKind::Leg, 2.0),
+                (SegmentKind::Foot, 2.0),
             ]
             .iter()
             .map(|(s, k)| k * t.row(*s, sex, false).unwrap().relative_mass)

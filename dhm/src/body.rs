@@ -3,7 +3,7 @@
 
 use glam::{DMat3, DVec3};
 
-use crate::anthropometry::{DumasTable, Segment, SegmentRow, Sex};
+use crate::anthropometry::{DumasTable, SegmentKind, SegmentRow, Sex};
 use crate::error::{Error, Result};
 use crate::fk::WorldTransforms;
 use crate::joint::{Joint, Side};
@@ -94,7 +94,7 @@ pub struct BodyDimensions {
     pub toe_length: f64,
 }
 
-fn row(segment: Segment, sex: Sex, alternative: bool) -> Result<&'static SegmentRow> {
+fn row(segment: SegmentKind, sex: Sex, alternative: bool) -> Result<&'static SegmentRow> {
     DumasTable::bundled().row(segment, sex, alternative).ok_or(Error::Anthropometry {
         line: 0,
         message: format!("bundled table lacks {segment:?} {sex:?}"),
@@ -147,19 +147,19 @@ impl BodyDimensions {
     pub fn from_stature_and_mass(stature: f64, sex: Sex, mass: f64) -> Result<BodyDimensions> {
         check("stature", stature, STATURE_RANGE.0, STATURE_RANGE.1, "outside 0.5–2.8 m")?;
         check("mass", mass, MASS_RANGE.0, MASS_RANGE.1, "outside 5–400 kg")?;
-        let len = |s: Segment| -> Result<f64> { Ok(row(s, sex, false)?.length) };
+        let len = |s: SegmentKind| -> Result<f64> { Ok(row(s, sex, false)?.length) };
         let (leg, thigh, pelvis, thorax, head_neck) = (
-            len(Segment::Leg)?,
-            len(Segment::Thigh)?,
-            len(Segment::Pelvis)?,
-            len(Segment::Thorax)?,
-            len(Segment::HeadNeck)?,
+            len(SegmentKind::Leg)?,
+            len(SegmentKind::Thigh)?,
+            len(SegmentKind::Pelvis)?,
+            len(SegmentKind::Thorax)?,
+            len(SegmentKind::HeadNeck)?,
         );
         let ankle_height = ANKLE_HEIGHT_RATIO * stature;
         let s = (stature - ankle_height) / (leg + thigh + pelvis + thorax + head_neck);
-        let asis = row(Segment::Pelvis, sex, true)?.length * s;
-        let foot_length = row(Segment::Foot, sex, true)?.length * s;
-        let foot = len(Segment::Foot)? * s;
+        let asis = row(SegmentKind::Pelvis, sex, true)?.length * s;
+        let foot_length = row(SegmentKind::Foot, sex, true)?.length * s;
+        let foot = len(SegmentKind::Foot)? * s;
         let toe_joint_height = TOE_JOINT_HEIGHT_SHARE * ankle_height;
         let drop = ankle_height - toe_joint_height;
         let toe_joint_forward = (foot * foot - drop * drop).max(0.0).sqrt();
@@ -175,9 +175,9 @@ impl BodyDimensions {
             head_length: (1.0 - NECK_SHARE) * head_neck * s,
             shoulder_width: SHOULDER_WIDTH_RATIO * stature,
             shoulder_drop: SHOULDER_DROP_RATIO * stature,
-            upper_arm_length: len(Segment::Arm)? * s,
-            forearm_length: len(Segment::Forearm)? * s,
-            hand_length: len(Segment::Hand)? * s,
+            upper_arm_length: len(SegmentKind::Arm)? * s,
+            forearm_length: len(SegmentKind::Forearm)? * s,
+            hand_length: len(SegmentKind::Hand)? * s,
             hip_width: HIP_WIDTH_PER_ASIS * asis,
             thigh_length: thigh * s,
             shank_length: leg * s,
@@ -259,7 +259,7 @@ impl BodyDimensions {
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodySegment {
     /// The Dumas 2007 segment.
-    pub segment: Segment,
+    pub segment: SegmentKind,
     /// Side of a limb segment.
     pub side: Option<Side>,
     /// Joint whose world transform moves the segment.
@@ -331,7 +331,7 @@ impl Body {
         let d = &dimensions;
         let mut segments = Vec::with_capacity(16);
         let foot_len = skeleton.offset(Joint::RightToe).length();
-        let mut add = |segment: Segment,
+        let mut add = |segment: SegmentKind,
                        side: Option<Side>,
                        joint: Joint,
                        length: f64,
@@ -350,16 +350,16 @@ impl Body {
             });
             Ok(())
         };
-        add(Segment::Pelvis, None, Joint::Pelvis, d.pelvis_height, DVec3::Z * d.pelvis_height)?;
+        add(SegmentKind::Pelvis, None, Joint::Pelvis, d.pelvis_height, DVec3::Z * d.pelvis_height)?;
         add(
-            Segment::Thorax,
+            SegmentKind::Thorax,
             None,
             Joint::Thoracic,
             d.lumbar_length + d.thoracic_length,
             DVec3::Z * d.thoracic_length,
         )?;
         add(
-            Segment::HeadNeck,
+            SegmentKind::HeadNeck,
             None,
             Joint::Head,
             d.neck_length + d.head_length,
@@ -367,12 +367,12 @@ impl Body {
         )?;
         for side in [Side::Right, Side::Left] {
             let s = Some(side);
-            add(Segment::Arm, s, Joint::shoulder(side), d.upper_arm_length, DVec3::ZERO)?;
-            add(Segment::Forearm, s, Joint::elbow(side), d.forearm_length, DVec3::ZERO)?;
-            add(Segment::Hand, s, Joint::wrist(side), d.hand_length, DVec3::ZERO)?;
-            add(Segment::Thigh, s, Joint::hip(side), d.thigh_length, DVec3::ZERO)?;
-            add(Segment::Leg, s, Joint::knee(side), d.shank_length, DVec3::ZERO)?;
-            add(Segment::Foot, s, Joint::ankle(side), foot_len, DVec3::ZERO)?;
+            add(SegmentKind::Arm, s, Joint::shoulder(side), d.upper_arm_length, DVec3::ZERO)?;
+            add(SegmentKind::Forearm, s, Joint::elbow(side), d.forearm_length, DVec3::ZERO)?;
+            add(SegmentKind::Hand, s, Joint::wrist(side), d.hand_length, DVec3::ZERO)?;
+            add(SegmentKind::Thigh, s, Joint::hip(side), d.thigh_length, DVec3::ZERO)?;
+            add(SegmentKind::Leg, s, Joint::knee(side), d.shank_length, DVec3::ZERO)?;
+            add(SegmentKind::Foot, s, Joint::ankle(side), foot_len, DVec3::ZERO)?;
         }
         Ok(Body { dimensions, skeleton, segments })
     }

@@ -12,7 +12,7 @@ pub mod joint;
 pub mod pose;
 pub mod skeleton;
 
-pub use anthropometry::{DumasTable, Gyration, Segment, SegmentRow, Sex};
+pub use anthropometry::{DumasTable, Gyration, SegmentKind, SegmentRow, Sex};
 pub use body::{Body, BodyDimensions, BodySegment};
 pub use bvh::{BvhOptions, BvhUnits, Motion};
 pub use capacity::{AgeGroup, StepCapacity};

@@ -65,7 +65,7 @@
 //!
 //! **Step length and cadence against speed and stature.** The step length is what the
 //! speed class's joint angles give on the walker's own body (forward kinematics of one
-//! keyframe step, [`crate::GaitProfile`]): geometric similarity, step ∝ leg length at equal
+//! keyframe step, [`crate::BodyGait`]): geometric similarity, step ∝ leg length at equal
 //! angles. The cadence then follows from the walk ratio, scaled between bodies by dynamic
 //! similarity (Hof 1996, "Scaling gait data to body size", Gait & Posture 4:222–223:
 //! dimensionless step length ℓ/L and cadence f·√(L/g), so the walk ratio ℓ/f ∝ L^1.5):

@@ -26,10 +26,10 @@
 use dhm::{Pose, Side, Skeleton, JOINT_DOF_COUNT};
 use glam::{DVec2, DVec3};
 
+use crate::body_gait::{BodyGait, ANKLE_KEY_PHASES, FRAMES_PER_STEP};
 use crate::error::Result;
 use crate::kinematics::StanceContact;
 use crate::kinematics::{leg_points_of, pin_foot_yaw, place_stance, stance_dofs, wrap_angle};
-use crate::profile::{GaitProfile, ANKLE_KEY_PHASES, FRAMES_PER_STEP};
 use crate::source::{Channel, Keyframe, CHANNEL_COUNT};
 use crate::spline::{smoothstep, CubicSpline};
 use crate::terrain::RISER_MIN;
@@ -90,7 +90,7 @@ pub(crate) fn blend_weight(phase: f64) -> f64 {
 /// Everything B4 needs about the step.
 pub(crate) struct StepInput<'a> {
     pub skeleton: &'a Skeleton,
-    pub profile: &'a GaitProfile,
+    pub gait: &'a BodyGait,
     pub swing: Side,
     /// F_s.
     pub start: &'a Pose,
@@ -159,7 +159,7 @@ pub(crate) struct StanceSim<'a> {
 impl<'a> StanceSim<'a> {
     /// Builds the stance splines (a) and the channel offsets.
     pub fn new(input: &'a StepInput<'a>) -> Result<StanceSim<'a>> {
-        let p = input.profile;
+        let p = input.gait;
         let sw = input.swing;
         let k0 = p.keyframe(sw, 0);
         let k1 = p.keyframe(sw, FRAMES_PER_STEP);
@@ -198,7 +198,7 @@ impl<'a> StanceSim<'a> {
     pub fn pose_at(&self, i: usize) -> Pose {
         let inp = self.input;
         let phase = i as f64 / FRAMES_PER_STEP as f64;
-        let key = inp.profile.keyframe(inp.swing, i);
+        let key = inp.gait.keyframe(inp.swing, i);
         let s = blend_weight(phase);
         let tilt = self.follow(key, Channel::PelvisTilt.index(), s);
         let obliquity = self.follow(key, Channel::PelvisObliquity.index(), s);
@@ -237,7 +237,7 @@ pub(crate) fn step_curves(input: &StepInput<'_>) -> Result<StepCurves> {
             g0 + (g1 - g0) * ((phase - 0.4) / 0.6).clamp(0.0, 1.0)
         }
     };
-    let heights = input.profile.ankle_heights(sw);
+    let heights = input.gait.ankle_heights(sw);
     // Down a riser the foot arrives over its tread before it drops (by φ = DESCENT_ARRIVAL),
     // so neither heel nor toe sweeps through the nosing behind it on the way down.
     let arrival = match input.ground {
@@ -250,7 +250,7 @@ pub(crate) fn step_curves(input: &StepInput<'_>) -> Result<StepCurves> {
         SwingPath::Linear => (phase / arrival).min(1.0),
         SwingPath::Keyframes => {
             let i = ((phase / arrival).min(1.0) * FRAMES_PER_STEP as f64).round() as usize;
-            input.profile.swing_progress(sw, i)
+            input.gait.swing_progress(sw, i)
         }
     };
     let mut t = vec![0.0];

@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod body_gait;
 pub mod convert;
 pub mod curves;
 pub mod database;
@@ -11,7 +12,6 @@ pub mod keyframes;
 mod kinematics;
 pub mod motion;
 pub mod posture;
-pub mod profile;
 pub mod source;
 pub mod spatiotemporal;
 pub mod spline;
@@ -21,6 +21,7 @@ pub mod terrain;
 pub mod testing;
 pub mod walker;
 
+pub use body_gait::{BodyGait, FRAMES_PER_STEP};
 pub use curves::SwingPath;
 pub use database::{KeyframeDatabase, Subject};
 pub use error::{Error, Result};
@@ -30,7 +31,6 @@ pub use foothold::{Foothold, FootholdHit, FootholdProbe, MostPoints};
 pub use glam;
 pub use keyframes::KeyframeTrack;
 pub use posture::TargetPosture;
-pub use profile::{GaitProfile, FRAMES_PER_STEP};
 pub use source::{Channel, GaitSource, GaitTiming, Keyframe, Speed, CHANNEL_COUNT};
 pub use spline::{CubicSpline, EndCondition};
 pub use walker::{

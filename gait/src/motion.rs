@@ -11,9 +11,9 @@
 
 use dhm::{FootPoint, LegDofs, LegIk, Pose, Side, Skeleton, JOINT_DOF_COUNT};
 
+use crate::body_gait::{BodyGait, FRAMES_PER_STEP};
 use crate::curves::{blend_weight, StepCurves};
 use crate::kinematics::{leg_points_of, stance_dofs};
-use crate::profile::{GaitProfile, FRAMES_PER_STEP};
 use crate::spline::smoothstep;
 
 /// The swing toes return from their push-off extension over this part of the step.
@@ -24,7 +24,7 @@ const TOE_RETURN_PER_FRAME: f64 = 5.0 * std::f64::consts::PI / 180.0;
 /// B5: the frames of one step.
 pub(crate) fn step_frames(
     skeleton: &Skeleton,
-    profile: &GaitProfile,
+    gait: &BodyGait,
     swing: Side,
     curves: &StepCurves,
     solver: &dyn LegIk,
@@ -45,7 +45,7 @@ pub(crate) fn step_frames(
     let mut frames = Vec::with_capacity(FRAMES_PER_STEP);
     for i in 1..=FRAMES_PER_STEP {
         let phase = i as f64 / FRAMES_PER_STEP as f64;
-        let key = profile.keyframe(swing, i);
+        let key = gait.keyframe(swing, i);
         let mut pose = curves.stance_frames[i - 1];
         let s = blend_weight(phase);
         for c in 0..JOINT_DOF_COUNT {

@@ -17,7 +17,7 @@ use glam::{DVec2, DVec3};
 use pointenv::WalkSurface;
 
 use crate::curves::SwingGround;
-use crate::terrain::{ground_under, Profile, RISER_MIN};
+use crate::terrain::{ground_under, HeightProfile, RISER_MIN};
 
 /// Heel to tread edge, smallest, m.
 pub const HEEL_MARGIN: f64 = 0.02;
@@ -75,7 +75,7 @@ pub fn toe_clear_of(heel: f64, next_up: Option<f64>, foot: f64) -> f64 {
 
 /// The first riser of `profile` the foot must take, if it is within reach of the level
 /// step (its foot `foot` long landing `level_fwd` ahead).
-pub fn riser_in_reach(profile: &Profile, level_fwd: f64, foot: f64) -> Option<usize> {
+pub fn riser_in_reach(profile: &HeightProfile, level_fwd: f64, foot: f64) -> Option<usize> {
     let first = profile.risers.first()?;
     (first.distance < level_fwd + foot + HEEL_MARGIN).then_some(0)
 }

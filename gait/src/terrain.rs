@@ -44,14 +44,14 @@ impl Riser {
 /// The height profile along a direction: the risers met, in order, and where the scan ran
 /// off the surface (a gap or a wall), if it did.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Profile {
+pub struct HeightProfile {
     /// Risers ahead, nearest first.
     pub risers: Vec<Riser>,
     /// Distance at which no support was found any more, m.
     pub end: Option<f64>,
 }
 
-impl Profile {
+impl HeightProfile {
     /// Drop notches and ridges narrower than `width` m: a riser followed within `width` by
     /// one of the other sign back to about the same height (a scanned nosing's ragged
     /// columns, or the stance heel's own nosing under the scan's start) is no step.
@@ -137,8 +137,8 @@ pub fn scan(
     dir: DVec2,
     length: f64,
     max_dz: f64,
-) -> Profile {
-    let mut out = Profile::default();
+) -> HeightProfile {
+    let mut out = HeightProfile::default();
     let o = origin.truncate();
     let mut z = origin.z;
     let n = (length / SCAN_STEP).ceil().max(1.0) as usize;

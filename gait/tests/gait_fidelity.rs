@@ -191,7 +191,7 @@ fn fidelity(case: &Case) -> Fidelity {
         r[j] = correlation(&walked, &norm);
         rom[j] = (range(&walked), range(&norm));
     }
-    let profile = walker.profile();
+    let profile = walker.gait();
     Fidelity {
         r,
         rom,

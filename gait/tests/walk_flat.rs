@@ -55,7 +55,7 @@ fn straight_walk_reaches_the_goal() {
     let walk = walker().walk(&floor, &[DVec3::ZERO, goal], &WalkOptions::default()).unwrap();
     assert!(walk.reached, "{:?}", walk.stop);
     let last = walk.motion.poses.last().unwrap().root_position;
-    assert!((last - goal).truncate().length() <= walker().profile().step_length() + 1e-9);
+    assert!((last - goal).truncate().length() <= walker().gait().step_length() + 1e-9);
     assert_eq!(walk.motion.poses.len(), 1 + 100 * walk.steps.len());
     assert_eq!(walk.footprints.len(), walk.steps.len() + 1);
     // sides alternate, starting with the right swing
@@ -75,7 +75,7 @@ fn straight_walk_reaches_the_goal() {
     let s = walk.summary();
     assert!(s.path_length_m > 5.0 && s.path_length_m < 6.5, "{}", s.path_length_m);
     assert!(
-        (s.walk_time_s - walk.steps.len() as f64 * walker().profile().step_duration()).abs() < 1e-9
+        (s.walk_time_s - walk.steps.len() as f64 * walker().gait().step_duration()).abs() < 1e-9
     );
     for key in ["b2", "b3", "b4", "b5", "steps"] {
         assert!(s.seconds[key] >= 0.0);

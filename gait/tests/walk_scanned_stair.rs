@@ -16,7 +16,7 @@ use gait::{Speed, Walk, WalkOptions, Walker};
 use glam::DVec3;
 use pointenv::synth::{OfficeSpec, ScanOptions, SyntheticBuilding};
 use pointenv::{EnvironmentBuilder, EnvironmentModel, WalkSurface};
-use routegraph::{plan_route, GraphParams, PlanOptions, Profile, RouteGraph};
+use routegraph::{plan_route, GraphParams, PlanOptions, RouteGraph, RouteProfile};
 
 /// Points scanned: enough for every tread of the stair to be a walk-surface region of its
 /// own (fewer leave the narrow treads sparse); seed fixed for a repeatable scan.
@@ -58,8 +58,9 @@ fn walks_up_and_down_a_scanned_stair() {
     let walker =
         Walker::with_bundled(Body::new(1.70, Sex::Male, None).unwrap(), Speed::Free).unwrap();
     for (what, a, b) in [("up", bottom, top), ("down", top, bottom)] {
-        let plan = plan_route(&model, &graph, a, b, &Profile::adult(), &PlanOptions::default())
-            .unwrap_or_else(|e| panic!("{what}: no route: {e}"));
+        let plan =
+            plan_route(&model, &graph, a, b, &RouteProfile::adult(), &PlanOptions::default())
+                .unwrap_or_else(|e| panic!("{what}: no route: {e}"));
         let walk = walker.walk(&model, &plan.trajectory.points, &WalkOptions::default()).unwrap();
         check(&walker, &model, &walk, what);
     }

@@ -9,7 +9,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::DVec3;
 use pointenv::{synth, EnvironmentBuilder};
-use routegraph::{plan_route, GraphParams, PlanOptions, Profile, RouteGraph, SearchOptions};
+use routegraph::{plan_route, GraphParams, PlanOptions, RouteGraph, RouteProfile, SearchOptions};
 
 fn bench(c: &mut Criterion) {
     let points = std::env::var("SCANWALK_BENCH_POINTS")
@@ -32,9 +32,9 @@ fn bench(c: &mut Criterion) {
     let opts = SearchOptions::default();
     let mut group = c.benchmark_group("route");
     for (name, a, b, profile) in [
-        ("adult_entrance_top", place("entrance"), place("top"), Profile::adult()),
-        ("wheelchair_entrance_top", place("entrance"), place("top"), Profile::wheelchair()),
-        ("adult_room_s1_room_n2", place("room_s1"), place("room_n2"), Profile::adult()),
+        ("adult_entrance_top", place("entrance"), place("top"), RouteProfile::adult()),
+        ("wheelchair_entrance_top", place("entrance"), place("top"), RouteProfile::wheelchair()),
+        ("adult_room_s1_room_n2", place("room_s1"), place("room_n2"), RouteProfile::adult()),
     ] {
         group.bench_function(name, |bch| {
             bch.iter(|| graph.route(black_box(a), black_box(b), &profile, &opts).map(|r| r.cost))
@@ -43,7 +43,7 @@ fn bench(c: &mut Criterion) {
     let (a, b) = (place("entrance"), place("top"));
     group.bench_function("plan_adult_entrance_top_with_trajectory", |bch| {
         bch.iter(|| {
-            plan_route(&model, &graph, a, b, &Profile::adult(), &PlanOptions::default())
+            plan_route(&model, &graph, a, b, &RouteProfile::adult(), &PlanOptions::default())
                 .map(|p| p.trajectory.len())
         })
     });

@@ -1,5 +1,5 @@
 //! What a route costs, and who can walk where: the [`RouteCost`] trait and the body
-//! [`Profile`]s.
+//! [`RouteProfile`]s.
 
 use serde::{Deserialize, Serialize};
 
@@ -101,19 +101,19 @@ impl RouteCost for ShortestLength {
 /// `comfort_half_width_m`, plus `step_penalty_m` for a step.
 ///
 /// ```
-/// use routegraph::Profile;
+/// use routegraph::RouteProfile;
 ///
-/// let walker = Profile::adult();
+/// let walker = RouteProfile::adult();
 /// assert!(walker.max_step_m >= 0.2);
-/// let chair = Profile::wheelchair();
+/// let chair = RouteProfile::wheelchair();
 /// assert_eq!(chair.max_step_m, 0.0); // never a step
 /// assert!(chair.half_width_m >= 0.4); // an 800 mm wide chair
-/// let careful = Profile::adult().with_narrow_penalty(0.6, 2.0);
+/// let careful = RouteProfile::adult().with_narrow_penalty(0.6, 2.0);
 /// assert!(careful.validate().is_ok());
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
-pub struct Profile {
+pub struct RouteProfile {
     /// Name for reports.
     pub name: String,
     /// Half the body's width (m): nodes and edges with less clearance are impassable.
@@ -132,13 +132,13 @@ pub struct Profile {
     pub height_tolerance_m: f64,
 }
 
-impl Default for Profile {
+impl Default for RouteProfile {
     fn default() -> Self {
         Self::adult()
     }
 }
 
-impl Profile {
+impl RouteProfile {
     /// An adult walker: 0.55 m wide (half-width 0.275 m), steps up to 0.27 m (the riser a
     /// 1.75 m adult walks: 0.30 × leg length, `dhm::capacity`; accessibility's profiles set
     /// it from their own body), slopes up to 1:3, plain shortest way.
@@ -233,7 +233,7 @@ impl Profile {
     }
 }
 
-impl RouteCost for Profile {
+impl RouteCost for RouteProfile {
     fn name(&self) -> &str {
         &self.name
     }

@@ -8,8 +8,8 @@
 //!   edges. It sees the environment only through the [`WalkSurface`] and [`ObstacleQuery`]
 //!   traits, so a mesh or BIM map can drive it as well as a scanned [`EnvironmentModel`].
 //! * [`RouteGraph::route`] snaps start and goal onto the graph and runs A* (with landmark
-//!   lower bounds) under a [`RouteCost`]: a body [`Profile`] ([`Profile::adult`],
-//!   [`Profile::wheelchair`]: no steps, 0.4 m half-width, slopes up to 1:10) or a cost
+//!   lower bounds) under a [`RouteCost`]: a body [`RouteProfile`] ([`RouteProfile::adult`],
+//!   [`RouteProfile::wheelchair`]: no steps, 0.4 m half-width, slopes up to 1:10) or a cost
 //!   model of your own. When there is no way, the error names the parts start and goal
 //!   are in, and what blocks the way between them (narrow places, steps, slopes).
 //! * [`Trajectory::from_route`] pulls the route taut inside the cylinders, smooths it and
@@ -20,7 +20,7 @@
 //! ```
 //! use glam::DVec3;
 //! use pointenv::{EnvironmentBuilder, PointCloud};
-//! use routegraph::{plan_route, GraphParams, PlanOptions, Profile, RouteGraph};
+//! use routegraph::{plan_route, GraphParams, PlanOptions, RouteProfile, RouteGraph};
 //!
 //! // A 5 m × 2 m floor sampled every 2 cm, with a 1 m wide, 1 m tall box in the middle.
 //! let mut pts: Vec<DVec3> = (0..250)
@@ -36,7 +36,7 @@
 //! let env = EnvironmentBuilder::default().build(&PointCloud::from_positions(pts))?;
 //! let graph = RouteGraph::build(&env, &GraphParams::default())?;
 //! let (start, goal) = (DVec3::new(0.5, 0.5, 0.0), DVec3::new(4.5, 0.5, 0.0));
-//! let plan = plan_route(&env, &graph, start, goal, &Profile::adult(), &PlanOptions::default())?;
+//! let plan = plan_route(&env, &graph, start, goal, &RouteProfile::adult(), &PlanOptions::default())?;
 //! // The walker goes around the box, on the floor.
 //! assert!(plan.route.length_m > 4.0);
 //! assert!(plan.trajectory.points.iter().all(|p| p.z.abs() < 0.02));
@@ -65,7 +65,7 @@ use pointenv::{ObstacleQuery, WalkSurface};
 use serde::{Deserialize, Serialize};
 
 pub use build::GraphParams;
-pub use cost::{Profile, RouteCost, ShortestLength};
+pub use cost::{RouteCost, RouteProfile, ShortestLength};
 pub use error::{ComponentInfo, Endpoint, Error, Result};
 /// The glam whose `f64` types (`DVec3`, `DVec2`, ...) this crate's API takes and returns,
 /// so that a user need not match its version by hand.
@@ -74,6 +74,10 @@ pub use graph::{Edge, EdgeId, EdgeKind, GraphStats, Node, NodeId, RouteGraph, St
 pub use search::{Route, SearchOptions};
 pub use summary::RouteSummary;
 pub use trajectory::{disc_radius, Trajectory, TrajectoryParams, DEFAULT_MARGIN_M};
+
+/// The old name of [`RouteProfile`].
+#[deprecated(note = "renamed `RouteProfile`")]
+pub type Profile = RouteProfile;
 
 #[doc(no_inline)]
 pub use pointenv::EnvironmentModel;

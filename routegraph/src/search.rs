@@ -204,7 +204,7 @@ impl RouteGraph {
     /// ```
     /// use glam::DVec3;
     /// use pointenv::{EnvironmentBuilder, PointCloud};
-    /// use routegraph::{GraphParams, Profile, RouteGraph, SearchOptions};
+    /// use routegraph::{GraphParams, RouteProfile, RouteGraph, SearchOptions};
     ///
     /// let pts = (0..250)
     ///     .flat_map(|i| (0..100).map(move |j| DVec3::new(i as f64 * 0.02, j as f64 * 0.02, 0.0)))
@@ -214,7 +214,7 @@ impl RouteGraph {
     /// let route = graph.route(
     ///     DVec3::new(0.5, 1.0, 0.0),
     ///     DVec3::new(4.5, 1.0, 0.0),
-    ///     &Profile::adult(),
+    ///     &RouteProfile::adult(),
     ///     &SearchOptions::default(),
     /// )?;
     /// assert!((route.length_m - 4.0).abs() < 0.3);

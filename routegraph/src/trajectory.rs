@@ -133,14 +133,14 @@ impl Trajectory {
     /// ```
     /// use glam::DVec3;
     /// use pointenv::{EnvironmentBuilder, PointCloud};
-    /// use routegraph::{GraphParams, Profile, RouteGraph, SearchOptions, Trajectory, TrajectoryParams};
+    /// use routegraph::{GraphParams, RouteProfile, RouteGraph, SearchOptions, Trajectory, TrajectoryParams};
     ///
     /// let pts = (0..250)
     ///     .flat_map(|i| (0..100).map(move |j| DVec3::new(i as f64 * 0.02, j as f64 * 0.02, 0.0)))
     ///     .collect();
     /// let env = EnvironmentBuilder::default().build(&PointCloud::from_positions(pts))?;
     /// let graph = RouteGraph::build(&env, &GraphParams::default())?;
-    /// let walker = Profile::adult();
+    /// let walker = RouteProfile::adult();
     /// let (a, b) = (DVec3::new(0.5, 0.6, 0.0), DVec3::new(4.5, 1.4, 0.0));
     /// let route = graph.route(a, b, &walker, &SearchOptions::default())?;
     /// let s0 = Trajectory::from_route(&env, &graph, &route, walker.half_width_m, &TrajectoryParams::default())?;

@@ -6,7 +6,7 @@ use common::{corridor, BoxWorld, Floor};
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 use routegraph::{
-    plan_route, Endpoint, Error, GraphParams, PlanOptions, Profile, Route, RouteGraph,
+    plan_route, Endpoint, Error, GraphParams, PlanOptions, Route, RouteGraph, RouteProfile,
     SearchOptions, ShortestLength, Trajectory, TrajectoryParams,
 };
 
@@ -23,7 +23,7 @@ fn a_start_off_every_walk_surface_says_how_far_the_nearest_is() {
     // 1.5 m above the floor.
     let start = DVec3::new(5.0, 0.75, 1.5);
     let goal = DVec3::new(9.0, 0.75, 0.0);
-    match plan_route(&w, &g, start, goal, &Profile::adult(), &opts) {
+    match plan_route(&w, &g, start, goal, &RouteProfile::adult(), &opts) {
         Err(e @ Error::OffSurface { which: Endpoint::Start, nearest_m, .. }) => {
             assert!((nearest_m - 1.5).abs() < 0.2, "{nearest_m}");
             let msg = e.to_string();
@@ -32,7 +32,7 @@ fn a_start_off_every_walk_surface_says_how_far_the_nearest_is() {
         other => panic!("{other:?}"),
     }
     // A goal far outside the building.
-    match plan_route(&w, &g, goal, DVec3::new(40.0, 0.75, 0.0), &Profile::adult(), &opts) {
+    match plan_route(&w, &g, goal, DVec3::new(40.0, 0.75, 0.0), &RouteProfile::adult(), &opts) {
         Err(Error::OffSurface { which: Endpoint::Goal, nearest_m, nearest, .. }) => {
             assert!((nearest_m - (40.0 - nearest[0])).abs() < 0.3 && nearest_m > 29.0);
         }
@@ -47,11 +47,11 @@ fn non_finite_points_and_parameters_are_rejected_by_name() {
     let opts = PlanOptions::default();
     for bad in [DVec3::NAN, DVec3::new(f64::INFINITY, 0.0, 0.0), DVec3::new(1.0, f64::NAN, 0.0)] {
         assert!(matches!(
-            plan_route(&w, &g, bad, ok, &Profile::adult(), &opts),
+            plan_route(&w, &g, bad, ok, &RouteProfile::adult(), &opts),
             Err(Error::NonFinitePoint { which: Endpoint::Start, .. })
         ));
         assert!(matches!(
-            plan_route(&w, &g, ok, bad, &Profile::adult(), &opts),
+            plan_route(&w, &g, ok, bad, &RouteProfile::adult(), &opts),
             Err(Error::NonFinitePoint { which: Endpoint::Goal, .. })
         ));
     }
@@ -62,10 +62,11 @@ fn non_finite_points_and_parameters_are_rejected_by_name() {
     ));
     let bad = SearchOptions { snap_tolerance_m: f64::NAN };
     assert!(matches!(
-        g.route(ok, ok, &Profile::adult(), &bad),
+        g.route(ok, ok, &RouteProfile::adult(), &bad),
         Err(Error::InvalidParameter { name: "snap_tolerance_m", .. })
     ));
-    let route = g.route(ok, DVec3::new(8.0, 0.75, 0.0), &Profile::adult(), &Default::default());
+    let route =
+        g.route(ok, DVec3::new(8.0, 0.75, 0.0), &RouteProfile::adult(), &Default::default());
     let route = route.expect("route");
     let bad = TrajectoryParams { spacing_m: 0.0, ..TrajectoryParams::default() };
     assert!(matches!(
@@ -94,7 +95,7 @@ fn a_goal_in_an_unconnected_part_names_both_parts() {
     let g = RouteGraph::build(&w, &GraphParams::default()).expect("graph");
     assert_eq!(g.components().len(), 2);
     let (a, b) = (DVec3::new(2.0, 1.5, 0.0), DVec3::new(9.0, 1.5, 0.0));
-    match g.route(a, b, &Profile::adult(), &SearchOptions::default()) {
+    match g.route(a, b, &RouteProfile::adult(), &SearchOptions::default()) {
         Err(e @ Error::NoRoute { .. }) => {
             let Error::NoRoute { start, goal, barrier, .. } = &e else { unreachable!() };
             assert_ne!(start.id, goal.id);
@@ -119,7 +120,7 @@ fn a_start_where_the_body_does_not_fit_is_told_the_free_width() {
     let w = corridor(6.0, 0.5);
     let g = RouteGraph::build(&w, &GraphParams::default()).expect("graph");
     let (a, b) = (DVec3::new(1.0, 0.25, 0.0), DVec3::new(5.0, 0.25, 0.0));
-    match g.route(a, b, &Profile::wheelchair(), &SearchOptions::default()) {
+    match g.route(a, b, &RouteProfile::wheelchair(), &SearchOptions::default()) {
         Err(e @ Error::NoRoomAt { .. }) => {
             let Error::NoRoomAt { widest_m, half_width_m, .. } = &e else { unreachable!() };
             assert!((widest_m - 0.25).abs() < 0.02 && *half_width_m == 0.4, "{e}");
@@ -127,9 +128,14 @@ fn a_start_where_the_body_does_not_fit_is_told_the_free_width() {
         other => panic!("{other:?}"),
     }
     assert!(g
-        .route(a, b, &Profile::adult().with_narrow_penalty(0.5, 1.0), &SearchOptions::default())
+        .route(
+            a,
+            b,
+            &RouteProfile::adult().with_narrow_penalty(0.5, 1.0),
+            &SearchOptions::default()
+        )
         .is_err());
-    let slim = Profile { half_width_m: 0.2, ..Profile::adult() };
+    let slim = RouteProfile { half_width_m: 0.2, ..RouteProfile::adult() };
     assert!(g.route(a, b, &slim, &SearchOptions::default()).is_ok());
 }
 
@@ -165,7 +171,7 @@ proptest! {
     ) {
         let (w, g) = corridor_graph();
         let opts = PlanOptions { search: SearchOptions { snap_tolerance_m: tol }, ..PlanOptions::default() };
-        for profile in [Profile::adult(), Profile::wheelchair()] {
+        for profile in [RouteProfile::adult(), RouteProfile::wheelchair()] {
             let r = plan_route(&w, &g, DVec3::from_array(a), DVec3::from_array(b), &profile, &opts);
             if let Ok(p) = r {
                 prop_assert!(p.trajectory.points.iter().all(|q| q.is_finite()));
@@ -182,7 +188,8 @@ proptest! {
 fn start_and_goal_on_one_node_and_the_json_summary() {
     let (w, g) = corridor_graph();
     let a = DVec3::new(5.0, 0.75, 0.0);
-    let p = plan_route(&w, &g, a, a, &Profile::adult(), &PlanOptions::default()).expect("plan");
+    let p =
+        plan_route(&w, &g, a, a, &RouteProfile::adult(), &PlanOptions::default()).expect("plan");
     assert_eq!(p.route.nodes.len(), 1);
     assert_eq!(p.route.length_m, 0.0);
     assert_eq!(p.trajectory.len(), 1);
@@ -197,7 +204,7 @@ fn start_and_goal_on_one_node_and_the_json_summary() {
         &g,
         a,
         DVec3::new(5.0, 0.75, 9.0),
-        &Profile::adult(),
+        &RouteProfile::adult(),
         &PlanOptions::default(),
     );
     let s = routegraph::RouteSummary::from_result("adult", &err);

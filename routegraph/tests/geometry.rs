@@ -7,14 +7,14 @@ use common::{corridor, l_corridor, stair_hall, stair_top_x, two_rooms, BoxWorld,
 use glam::{DVec2, DVec3};
 use pointenv::WalkSurface;
 use routegraph::{
-    plan_route, EdgeKind, Error, GraphParams, Plan, PlanOptions, Profile, RouteGraph,
+    plan_route, EdgeKind, Error, GraphParams, Plan, PlanOptions, RouteGraph, RouteProfile,
 };
 
 fn graph(w: &BoxWorld) -> RouteGraph {
     RouteGraph::build(w, &GraphParams::default()).expect("graph")
 }
 
-fn plan(w: &BoxWorld, g: &RouteGraph, a: DVec3, b: DVec3, p: &Profile) -> Result<Plan, Error> {
+fn plan(w: &BoxWorld, g: &RouteGraph, a: DVec3, b: DVec3, p: &RouteProfile) -> Result<Plan, Error> {
     plan_route(w, g, a, b, p, &PlanOptions::default())
 }
 
@@ -39,7 +39,7 @@ fn a_straight_corridor_is_walked_straight_along_its_middle() {
         let w = corridor(20.0, width);
         let g = graph(&w);
         let (a, b) = (DVec3::new(1.0, width / 2.0, 0.0), DVec3::new(19.0, width / 2.0, 0.0));
-        let p = plan(&w, &g, a, b, &Profile::adult()).expect("route");
+        let p = plan(&w, &g, a, b, &RouteProfile::adult()).expect("route");
         let truth = 18.0;
         assert!((p.route.length_m - truth).abs() / truth < 0.03, "{width}: {}", p.route.length_m);
         let s = p.summary();
@@ -65,7 +65,7 @@ fn an_l_corridor_route_is_within_a_few_percent_of_the_true_shortest_path() {
     let g = graph(&w);
     let (s, t) = (DVec2::new(1.0, 0.6), DVec2::new(9.4, 9.0));
     let corner = DVec2::new(10.0 - width, width);
-    for profile in [Profile::adult(), Profile::wheelchair()] {
+    for profile in [RouteProfile::adult(), RouteProfile::wheelchair()] {
         let r = profile.half_width_m;
         let truth = around_corner(s, corner, t, r);
         let p = plan(&w, &g, s.extend(0.0), t.extend(0.0), &profile).expect("route");
@@ -97,7 +97,7 @@ fn the_trajectory_keeps_its_margin_off_the_walls_where_the_way_allows() {
         let w = l_corridor(8.0, 8.0, width);
         let g = graph(&w);
         let (s, t) = (DVec2::new(0.6, width / 2.0), DVec2::new(8.0 - width / 2.0, 7.4));
-        for profile in [Profile::adult(), Profile::wheelchair()] {
+        for profile in [RouteProfile::adult(), RouteProfile::wheelchair()] {
             let r = profile.half_width_m;
             if width / 2.0 < r + 0.02 {
                 continue;
@@ -151,13 +151,13 @@ fn a_door_narrower_than_the_body_blocks_it_and_a_wider_one_does_not() {
     // 0.75 m: the adult passes, the wheelchair (0.8 m) does not.
     let w = two_rooms(0.75);
     let g = graph(&w);
-    let walker = plan(&w, &g, a, b, &Profile::adult()).expect("adult through 0.75 m");
+    let walker = plan(&w, &g, a, b, &RouteProfile::adult()).expect("adult through 0.75 m");
     assert!(
         (walker.route.min_clearance_m - 0.375).abs() <= 0.02,
         "{}",
         walker.route.min_clearance_m
     );
-    match plan(&w, &g, a, b, &Profile::wheelchair()) {
+    match plan(&w, &g, a, b, &RouteProfile::wheelchair()) {
         Err(Error::NoRoute { start, goal, barrier, .. }) => {
             assert_ne!(start.id, goal.id);
             let barrier = barrier.expect("says what blocks");
@@ -169,7 +169,7 @@ fn a_door_narrower_than_the_body_blocks_it_and_a_wider_one_does_not() {
     for door in [0.85, 0.9] {
         let w = two_rooms(door);
         let g = graph(&w);
-        let chair = plan(&w, &g, a, b, &Profile::wheelchair()).expect("wheelchair through");
+        let chair = plan(&w, &g, a, b, &RouteProfile::wheelchair()).expect("wheelchair through");
         assert!((chair.route.min_clearance_m - door / 2.0).abs() <= 0.02);
         assert!(chair.trajectory.min_clearance_m() >= 0.4 - 0.01);
     }
@@ -182,7 +182,7 @@ fn a_walker_climbs_the_stair_tread_by_tread_and_a_wheelchair_takes_the_ramp() {
     let g = graph(&w);
     let top = risers as f64 * riser;
     let (a, b) = (DVec3::new(8.0, 0.6, 0.0), DVec3::new(stair_top_x(risers) + 1.0, 0.6, top));
-    let walker = plan(&w, &g, a, b, &Profile::adult()).expect("walker");
+    let walker = plan(&w, &g, a, b, &RouteProfile::adult()).expect("walker");
     assert_eq!(walker.route.steps_up, risers, "a step edge per riser");
     assert!(walker.route.max_step_m <= 0.2 + 0.01);
     assert!((walker.route.rise_m - top).abs() < 1e-9);
@@ -193,7 +193,7 @@ fn a_walker_climbs_the_stair_tread_by_tread_and_a_wheelchair_takes_the_ramp() {
             assert!((e.step_m - riser).abs() < 0.01, "step {}", e.step_m);
         }
     }
-    let chair = plan(&w, &g, a, b, &Profile::wheelchair()).expect("wheelchair");
+    let chair = plan(&w, &g, a, b, &RouteProfile::wheelchair()).expect("wheelchair");
     assert_eq!((chair.route.steps_up, chair.route.steps_down), (0, 0));
     assert!(chair.route.edges.iter().all(|&e| g.edges()[e as usize].kind != EdgeKind::Step));
     assert!(chair.route.max_grade <= 0.1);
@@ -210,7 +210,7 @@ fn without_a_ramp_the_wheelchair_has_no_route_and_is_told_why() {
     let w = stair_hall(5, 0.15, None);
     let g = graph(&w);
     let (a, b) = (DVec3::new(8.0, 0.6, 0.0), DVec3::new(12.0, 3.0, 0.75));
-    match plan(&w, &g, a, b, &Profile::wheelchair()) {
+    match plan(&w, &g, a, b, &RouteProfile::wheelchair()) {
         Err(e @ Error::NoRoute { .. }) => {
             let msg = e.to_string();
             assert!(msg.contains("5 steps"), "{msg}");
@@ -224,7 +224,7 @@ fn without_a_ramp_the_wheelchair_has_no_route_and_is_told_why() {
     let g = graph(&w);
     assert!(g.edges().iter().any(|e| e.is_step() && e.step_m > 0.28));
     let b = DVec3::new(12.0, 3.0, 0.87);
-    assert!(matches!(plan(&w, &g, a, b, &Profile::adult()), Err(Error::NoRoute { .. })));
+    assert!(matches!(plan(&w, &g, a, b, &RouteProfile::adult()), Err(Error::NoRoute { .. })));
 }
 
 #[test]
@@ -234,16 +234,16 @@ fn a_ramp_too_steep_for_the_profile_is_refused() {
     let w = stair_hall(2, 0.35, Some(8.0));
     let g = graph(&w);
     let (a, b) = (DVec3::new(1.0, 5.1, 0.0), DVec3::new(13.0, 5.1, 0.7));
-    let walker = plan(&w, &g, a, b, &Profile::adult()).expect("walker");
+    let walker = plan(&w, &g, a, b, &RouteProfile::adult()).expect("walker");
     assert!(walker.route.max_grade > 0.11 && walker.route.steps_up == 0);
-    match plan(&w, &g, a, b, &Profile::wheelchair()) {
+    match plan(&w, &g, a, b, &RouteProfile::wheelchair()) {
         Err(Error::NoRoute { barrier: Some(b), .. }) => assert!(b.contains("too steep"), "{b}"),
         other => panic!("{other:?}"),
     }
     // With a stair of 0.15 m risers beside the ramp, a walker who minds slopes takes it.
     let w = stair_hall(4, 0.15, Some(8.0));
     let g = graph(&w);
-    let gentle = plan(&w, &g, a, b, &Profile::adult().with_max_grade(0.1));
+    let gentle = plan(&w, &g, a, b, &RouteProfile::adult().with_max_grade(0.1));
     assert!(gentle.is_ok_and(|p| p.route.steps_up == 4), "took the stair instead");
 }
 
@@ -258,9 +258,9 @@ fn a_narrowness_penalty_prefers_the_wide_way() {
     // ... leaving a 0.62 m gap (y 0.19–0.81) that the adult fits through.
     let g = graph(&w);
     let (a, b) = (DVec3::new(3.0, 0.5, 0.0), DVec3::new(5.0, 0.5, 0.0));
-    let plain = plan(&w, &g, a, b, &Profile::adult()).expect("plain");
-    let careful =
-        plan(&w, &g, a, b, &Profile::adult().with_narrow_penalty(0.45, 20.0)).expect("careful");
+    let plain = plan(&w, &g, a, b, &RouteProfile::adult()).expect("plain");
+    let careful = plan(&w, &g, a, b, &RouteProfile::adult().with_narrow_penalty(0.45, 20.0))
+        .expect("careful");
     assert!(plain.route.min_clearance_m < careful.route.min_clearance_m);
     assert!(careful.route.length_m > plain.route.length_m);
 }
@@ -303,7 +303,7 @@ fn no_route_steps_off_a_ramps_open_side() {
         }
         for max_step in [0.1, 0.21, 0.27] {
             let (a, b) = (DVec3::new(12.0, 4.5, rise), DVec3::new(9.5, 4.5, 0.0));
-            let p = Profile { max_step_m: max_step, ..Profile::adult() };
+            let p = RouteProfile { max_step_m: max_step, ..RouteProfile::adult() };
             let plan = plan(&w, &g, a, b, &p).expect("route");
             if rise <= max_step {
                 // straight down the platform's edge: a step, the way people take it
@@ -328,7 +328,7 @@ fn the_trajectory_keeps_off_a_ramps_open_side_where_the_route_does() {
         let g = graph(&w);
         let x_foot = 10.0 - rise * 8.0;
         let (a, b) = (DVec3::new(x_foot + 1.2, y_from, 0.0), DVec3::new(12.0, 2.6, rise));
-        let p = Profile { max_step_m: 0.0, ..Profile::adult() };
+        let p = RouteProfile { max_step_m: 0.0, ..RouteProfile::adult() };
         let plan = plan(&w, &g, a, b, &p).expect("route");
         let s0 = &plan.trajectory.points;
         for pair in s0.windows(2) {
@@ -390,7 +390,7 @@ mod forwards {
             prop_assume!(s.distance(t) > 1.5);
             let w = open_room(6.0);
             let g = graph(&w);
-            let profile = if wheelchair { Profile::wheelchair() } else { Profile::adult() };
+            let profile = if wheelchair { RouteProfile::wheelchair() } else { RouteProfile::adult() };
             let p = plan(&w, &g, s.extend(0.0), t.extend(0.0), &profile).expect("route");
             let pts: Vec<DVec2> = p.trajectory.points.iter().map(|q| q.truncate()).collect();
             prop_assert!(pts.len() >= 2);

@@ -3,7 +3,7 @@
 use glam::DVec3;
 use pointenv::synth::{OfficeSpec, ScanOptions, SyntheticBuilding};
 use pointenv::EnvironmentBuilder;
-use routegraph::{Error, GraphParams, Profile, RouteGraph, SearchOptions};
+use routegraph::{Error, GraphParams, RouteGraph, RouteProfile, SearchOptions};
 
 fn graph(spec: OfficeSpec) -> (RouteGraph, SyntheticBuilding) {
     let b = SyntheticBuilding::office(spec).expect("office");
@@ -19,9 +19,9 @@ fn without_the_ramp_the_stair_is_the_only_way_up_and_the_wheelchair_is_told_so()
     let place = |n: &str| DVec3::from_array(b.truth().places[n]);
     let (a, t) = (place("entrance"), place("top"));
     let opts = SearchOptions::default();
-    let walker = g.route(a, t, &Profile::adult(), &opts).expect("walker");
+    let walker = g.route(a, t, &RouteProfile::adult(), &opts).expect("walker");
     assert_eq!(walker.steps_up, b.truth().stair.riser_heights.len());
-    match g.route(a, t, &Profile::wheelchair(), &opts) {
+    match g.route(a, t, &RouteProfile::wheelchair(), &opts) {
         Err(e @ Error::NoRoute { .. }) => {
             let msg = e.to_string();
             assert!(msg.contains("17 steps (up to 0.17 m)"), "{msg}");
@@ -35,12 +35,12 @@ fn risers_of_exactly_0_2_m_are_still_climbed() {
     let (g, b) = graph(OfficeSpec::with_faults());
     let place = |n: &str| DVec3::from_array(b.truth().places[n]);
     let walker =
-        g.route(place("entrance"), place("top"), &Profile::adult(), &SearchOptions::default());
+        g.route(place("entrance"), place("top"), &RouteProfile::adult(), &SearchOptions::default());
     let walker = walker.expect("walker");
     assert_eq!(walker.steps_up, 15);
     assert!((walker.max_step_m - 0.2).abs() < 0.01, "{}", walker.max_step_m);
     // A walker who takes no step over 0.18 m goes round by the ramp.
-    let careful = Profile { max_step_m: 0.18, ..Profile::adult() };
+    let careful = RouteProfile { max_step_m: 0.18, ..RouteProfile::adult() };
     let r = g.route(place("entrance"), place("top"), &careful, &SearchOptions::default());
     assert!(r.is_ok_and(|r| r.steps_up == 0 && r.length_m > walker.length_m + 30.0));
 }

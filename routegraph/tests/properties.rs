@@ -12,8 +12,8 @@ use glam::DVec3;
 use pointenv::WalkSurface;
 use proptest::prelude::*;
 use routegraph::{
-    plan_route, EdgeKind, Error, GraphParams, NodeId, PlanOptions, Profile, RouteCost, RouteGraph,
-    SearchOptions, ShortestLength,
+    plan_route, EdgeKind, Error, GraphParams, NodeId, PlanOptions, RouteCost, RouteGraph,
+    RouteProfile, SearchOptions, ShortestLength,
 };
 
 /// A walled room with pillars, platforms (some too high to step on) and open ramps.
@@ -90,7 +90,7 @@ fn check<C: RouteCost>(
     a: DVec3,
     b: DVec3,
     cost: &C,
-    profile: Option<&Profile>,
+    profile: Option<&RouteProfile>,
 ) -> Result<(), TestCaseError> {
     let opts = PlanOptions::default();
     match plan_route(world, g, a, b, cost, &opts) {
@@ -181,7 +181,7 @@ proptest! {
             xy.extend(z)
         };
         let (a, b) = (at(ends[0], ends[1]), at(ends[2], ends[3]));
-        for p in [Profile::adult(), Profile::wheelchair(), Profile::adult().with_narrow_penalty(0.6, 3.0)] {
+        for p in [RouteProfile::adult(), RouteProfile::wheelchair(), RouteProfile::adult().with_narrow_penalty(0.6, 3.0)] {
             check(&world, &g, a, b, &p, Some(&p))?;
         }
         check(&world, &g, a, b, &ShortestLength, None)?;

@@ -3,7 +3,7 @@
 use glam::DVec3;
 use pointenv::io::{read_cloud, ReadOptions};
 use pointenv::{EnvironmentBuilder, WalkSurface};
-use routegraph::{plan_route, GraphParams, PlanOptions, Profile, RouteGraph};
+use routegraph::{plan_route, GraphParams, PlanOptions, RouteGraph, RouteProfile};
 
 #[test]
 fn a_walker_crosses_the_scanned_room() {
@@ -18,7 +18,7 @@ fn a_walker_crosses_the_scanned_room() {
     let key = |p: DVec3| p.x + p.y;
     let a = main.iter().map(|n| n.position).min_by(|p, q| key(*p).total_cmp(&key(*q))).expect("a");
     let b = main.iter().map(|n| n.position).max_by(|p, q| key(*p).total_cmp(&key(*q))).expect("b");
-    let plan = plan_route(&model, &graph, a, b, &Profile::adult(), &PlanOptions::default())
+    let plan = plan_route(&model, &graph, a, b, &RouteProfile::adult(), &PlanOptions::default())
         .expect("a route across the room");
     assert!(plan.route.length_m >= a.distance(b) - 1e-6);
     assert!(plan.route.length_m < a.distance(b) * 1.5);

@@ -2,7 +2,7 @@
 
 use pointenv::synth::{OfficeSpec, ScanOptions, SyntheticBuilding};
 use pointenv::EnvironmentBuilder;
-use routegraph::{Error, GraphParams, Profile, RouteGraph, SearchOptions};
+use routegraph::{Error, GraphParams, RouteGraph, RouteProfile, SearchOptions};
 
 #[test]
 fn a_wheelchair_is_told_which_stair_blocks_it() {
@@ -18,10 +18,10 @@ fn a_wheelchair_is_told_which_stair_blocks_it() {
     let place = |n: &str| glam::DVec3::from(b.truth().places[n]);
     let (start, goal) = (place("stair_bottom"), place("stair_top"));
     let adult = graph
-        .route(start, goal, &Profile::adult(), &SearchOptions::default())
+        .route(start, goal, &RouteProfile::adult(), &SearchOptions::default())
         .expect("adult route");
     assert_eq!(adult.steps_up, model.stairs()[0].risers());
-    match graph.route(start, goal, &Profile::wheelchair(), &SearchOptions::default()) {
+    match graph.route(start, goal, &RouteProfile::wheelchair(), &SearchOptions::default()) {
         Err(e @ Error::NoRoute { .. }) => {
             let msg = e.to_string();
             assert!(msg.contains("stair 0 (17 risers of 0.17 m)"), "{msg}");
@@ -53,9 +53,15 @@ fn the_trajectory_runs_straight_up_a_flight() {
         let graph = RouteGraph::build(&model, &params).expect("graph");
         let place = |n: &str| glam::DVec3::from(b.truth().places[n]);
         let (bottom, top) = (place("bottom"), place("top"));
-        let plan =
-            plan_route(&model, &graph, bottom, top, &Profile::adult(), &PlanOptions::default())
-                .expect("adult plan");
+        let plan = plan_route(
+            &model,
+            &graph,
+            bottom,
+            top,
+            &RouteProfile::adult(),
+            &PlanOptions::default(),
+        )
+        .expect("adult plan");
         // the points on the flight, between its first and last risers
         let on: Vec<glam::DVec2> = plan
             .trajectory

@@ -86,7 +86,7 @@ pub fn blockers(ctx: &Context) -> Vec<Blocker> {
     let cost = ctx.profile.route_profile();
     // An edge refused only for its width is a narrow place, not a riser or a slope: the
     // planner's message names it.
-    let roomy = routegraph::Profile { half_width_m: 0.0, ..cost.clone() };
+    let roomy = routegraph::RouteProfile { half_width_m: 0.0, ..cost.clone() };
     let mut refused: Vec<Refused> = Vec::new();
     for (&id, &from) in way.route.edges.iter().zip(way.route.nodes.iter()) {
         let Some(e) = ctx.graph.edge(id) else { continue };

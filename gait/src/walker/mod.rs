@@ -27,17 +27,17 @@ pub use record::{
 };
 pub use search::{BlockedRiser, FootholdSearch, StairStep};
 
+use crate::body_gait::BodyGait;
 use crate::database::KeyframeDatabase;
 use crate::error::{Error, Result};
 use crate::footing;
 use crate::kinematics::leg_points_of;
 use crate::posture::method_solver;
-use crate::profile::GaitProfile;
 use crate::source::{GaitSource, Speed};
 use crate::terrain;
 use search::level_or;
 
-/// The digital human walking: a body, its gait profile at one speed, and the IK solvers.
+/// The digital human walking: a body, its gait at one speed, and the IK solvers.
 ///
 /// The solvers are the method's by default and each can be swapped for a tool's own
 /// ([`with_posture_solver`](Self::with_posture_solver),
@@ -76,7 +76,7 @@ use search::level_or;
 #[derive(Clone)]
 pub struct Walker {
     body: Body,
-    profile: GaitProfile,
+    gait: BodyGait,
     /// B3's whole-body solve.
     posture_solver: Arc<dyn IkSolver + Send + Sync>,
     /// The start's trailing toe put on the floor.
@@ -90,7 +90,7 @@ impl std::fmt::Debug for Walker {
         // (the solvers are trait objects, without `Debug`)
         f.debug_struct("Walker")
             .field("body", &self.body)
-            .field("profile", &self.profile)
+            .field("gait", &self.gait)
             .finish_non_exhaustive()
     }
 }
@@ -101,10 +101,10 @@ impl Walker {
     /// # Errors
     /// The source's errors; [`Error::DegenerateGait`].
     pub fn new(body: Body, source: &dyn GaitSource, speed: Speed) -> Result<Walker> {
-        let profile = GaitProfile::new(body.skeleton(), source, speed)?;
+        let gait = BodyGait::new(body.skeleton(), source, speed)?;
         Ok(Walker {
             body,
-            profile,
+            gait,
             // (its tolerance is replaced by the walk's `heel_tolerance` at every solve)
             posture_solver: Arc::new(method_solver(WalkOptions::default().heel_tolerance)),
             start_solver: Arc::new(CcdIk::default()),
@@ -154,9 +154,9 @@ impl Walker {
         &self.body
     }
 
-    /// The gait profile (stride, step duration, keyframes).
-    pub fn profile(&self) -> &GaitProfile {
-        &self.profile
+    /// The body's gait at its speed (stride, step duration, keyframes).
+    pub fn gait(&self) -> &BodyGait {
+        &self.gait
     }
 
     /// The state at the start of a walk: the keyframe F_{first_swing}(0) facing `heading`
@@ -180,7 +180,7 @@ impl Walker {
         let sk = self.body.skeleton();
         let stance = first_swing.opposite();
         let mut pose = sk.rest_pose();
-        self.profile.keyframe(first_swing, 0).apply_to(&mut pose, heading);
+        self.gait.keyframe(first_swing, 0).apply_to(&mut pose, heading);
         pose.root_position = DVec3::new(position.x, position.y, 0.0);
         let heel = leg_points_of(sk, &pose, stance).heel;
         // (a heel in a hole of a sparse scan stands on the floor around it)

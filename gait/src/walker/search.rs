@@ -122,11 +122,11 @@ impl Walker {
         let heading = state.heading + turn;
         let v = DVec2::new(heading.cos(), heading.sin());
         let stance_z = state.stance_heel.z;
-        let d = self.profile.landing(state.swing);
+        let d = self.gait.landing(state.swing);
         let (fwd, left) = match options.probe {
             ProbeRule::SwingHeel => {
-                let rel = x_hs.truncate() + self.profile.stride() * scale * v
-                    - state.stance_heel.truncate();
+                let rel =
+                    x_hs.truncate() + self.gait.stride() * scale * v - state.stance_heel.truncate();
                 (rel.dot(v), rel.dot(v.perp()))
             }
             ProbeRule::StanceRelative => (d.x * scale, d.y),
@@ -137,7 +137,7 @@ impl Walker {
         let mut search = FootholdSearch {
             turn,
             heading,
-            stride: self.profile.stride() * scale,
+            stride: self.gait.stride() * scale,
             probe: FootholdProbe {
                 point: at(fwd).extend(stance_z),
                 radius: options.foothold_radius,
@@ -230,7 +230,7 @@ impl Walker {
                 return Ok(t);
             }
             search.probe.point = at(before).extend(stance_z);
-            search.stride = self.profile.stride() * before / d.x.max(1e-9);
+            search.stride = self.gait.stride() * before / d.x.max(1e-9);
         } else {
             // slopes: shorter steps on steep grades (see `slope_step_scale`)
             let g = level_or(terrain::grade(surface, at(fwd).extend(stance_z), v))
@@ -274,10 +274,10 @@ impl Walker {
         let x_hs = leg_points_of(sk, &state.pose, state.swing).heel;
         let heading = state.heading + turn;
         let v = DVec2::from_angle(heading);
-        let beside = state.stance_heel.truncate() + self.profile.landing(state.swing).y * v.perp();
+        let beside = state.stance_heel.truncate() + self.gait.landing(state.swing).y * v.perp();
         let probe = FootholdProbe {
             point: beside.extend(state.stance_heel.z),
-            radius: self.profile.stride().min(0.1),
+            radius: self.gait.stride().min(0.1),
             half_height: RISER_MIN,
         };
         FootholdSearch {
@@ -348,7 +348,7 @@ impl Walker {
         let dir = DVec2::from_angle(state.heading);
         let foot = flat_foot_length(self.body.skeleton(), state.swing);
         let origin = state.stance_heel + (0.5 * foot * dir).extend(0.0);
-        let reach = self.profile.landing(state.swing).x * REACH_SLACK;
+        let reach = self.gait.landing(state.swing).x * REACH_SLACK;
         crate::stairs::flight_ahead(surface, origin, dir, reach, options.max_step_height)
     }
 

@@ -12,6 +12,7 @@ use super::{
     BlockedRiser, FootholdSearch, StageTimings, Step, StepOutcome, StopReason, WalkOptions,
     WalkState, Walker,
 };
+use crate::body_gait::FRAMES_PER_STEP;
 use crate::curves::{step_curves, StepInput};
 use crate::error::{Error, Result};
 use crate::foothold::Foothold;
@@ -20,14 +21,13 @@ use crate::kinematics::{flat_foot_length, leg_points_of, toe_contact_on_slope, S
 use crate::motion::step_frames;
 use crate::posture::{target_posture, PostureHints, PostureIk, TargetPosture};
 use crate::posture::{STAIR_KNEE_SLACK, STAIR_STANCE_KNEE_STEPS};
-use crate::profile::FRAMES_PER_STEP;
 use crate::stair_posture::stair_posture;
 use crate::stairs::{clearance, swing_ground, Ahead, STAIR_RISE};
 
 /// One way [`Walker::step`] tries to put the swing foot down.
 #[derive(Debug, Clone, Copy)]
 enum Try {
-    /// A stride of this fraction of the profile's step length.
+    /// A stride of this fraction of the gait's step length.
     Stride(f64),
     /// Beside the stance heel on the stance foot's tread (step-to).
     Join,
@@ -108,7 +108,7 @@ impl Walker {
             },
             None => PostureHints { min_pitch: search.landing_grade.atan(), ..PostureHints::LEVEL },
         };
-        let key = self.profile.keyframe(swing, FRAMES_PER_STEP);
+        let key = self.gait.keyframe(swing, FRAMES_PER_STEP);
         // Over a riser the pelvis height is set first and the legs solved in closed form
         // (module `stair_posture`); the CCD search stays as the fallback.
         let direct = search.stair.and_then(|_| {
@@ -473,7 +473,7 @@ impl Walker {
             let t = Instant::now();
             let input = StepInput {
                 skeleton: sk,
-                profile: &self.profile,
+                gait: &self.gait,
                 swing: sw,
                 start: &state.pose,
                 target,
@@ -487,7 +487,7 @@ impl Walker {
             let curves = step_curves(&input)?;
             timings.b4 += t.elapsed().as_secs_f64();
             let t = Instant::now();
-            let frames = step_frames(sk, &self.profile, sw, &curves, &*self.leg_solver);
+            let frames = step_frames(sk, &self.gait, sw, &curves, &*self.leg_solver);
             let exact = ground.is_some();
             let (from, to) = if exact { STAIR_CLEARANCE_FRAMES } else { LEVEL_CLEARANCE_FRAMES };
             let toes =

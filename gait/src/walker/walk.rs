@@ -12,9 +12,9 @@ use super::{
     Footprint, Resample, StageTimings, StepOutcome, StepRecord, StopReason, Walk, WalkOptions,
     Walker,
 };
+use crate::body_gait::FRAMES_PER_STEP;
 use crate::error::{Error, Result};
 use crate::foothold::{Foothold, MostPoints};
-use crate::profile::FRAMES_PER_STEP;
 
 impl Walker {
     /// Walks along `trajectory` (S^0, points on the walk surfaces) with the method's
@@ -54,7 +54,7 @@ impl Walker {
         if let Some((index, p)) = trajectory.iter().enumerate().find(|(_, p)| !p.is_finite()) {
             return Err(Error::NonFiniteTrajectory { index, point: *p });
         }
-        let step_length = self.profile.step_length();
+        let step_length = self.gait.step_length();
         let spacing = match options.resample {
             Resample::Auto => Some(step_length),
             Resample::Spacing(s) => Some(s),
@@ -74,7 +74,7 @@ impl Walker {
             });
         let mut state = self.start(surface, path[0], heading, options.first_swing, options)?;
         let mut motion = Motion {
-            frame_time: self.profile.step_duration() / FRAMES_PER_STEP as f64,
+            frame_time: self.gait.step_duration() / FRAMES_PER_STEP as f64,
             poses: vec![state.pose],
         };
         let mut footprints =
@@ -138,7 +138,7 @@ impl Walker {
                 }
             }
         }
-        let walk_time = steps.len() as f64 * self.profile.step_duration();
+        let walk_time = steps.len() as f64 * self.gait.step_duration();
         Ok(Walk {
             motion,
             steps,
@@ -150,7 +150,7 @@ impl Walker {
             walk_time,
             timings,
             step_seconds,
-            speed: self.profile.speed(),
+            speed: self.gait.speed(),
         })
     }
 }

@@ -23,7 +23,7 @@ use scanwalk::pointenv::io::{
 };
 use scanwalk::pointenv::{synth, EnvironmentBuilder, EnvironmentModel, PointClass, PointCloud};
 use scanwalk::report::ModelSummary;
-use scanwalk::routegraph::{self, plan_route, PlanOptions, Profile, RouteSummary};
+use scanwalk::routegraph::{self, plan_route, PlanOptions, RouteProfile, RouteSummary};
 use scanwalk::scenario::{places_beside, resolve_place, truth_path, Building, Progress};
 
 #[derive(Parser)]
@@ -455,7 +455,7 @@ fn model(input: &CloudArgs, ply: Option<&Path>, json: bool) -> Result<()> {
 }
 
 fn route(trip: &TripArgs, profile: &str, json: bool, svg: Option<&Path>) -> Result<()> {
-    let cost = Profile::preset(profile)
+    let cost = RouteProfile::preset(profile)
         .ok_or_else(|| format!("unknown profile `{profile}` (use adult or wheelchair)"))?;
     let (start, goal) = trip.endpoints()?;
     let Building { model, graph, mut seconds, .. } = load(&trip.input.cloud, &trip.input.read)?;

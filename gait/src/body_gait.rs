@@ -1,4 +1,4 @@
-//! A gait profile: what the walker needs from a gait source for one body at one speed,
+//! The gait of one body at one speed ([`BodyGait`]): what the walker needs from a gait source,
 //! computed once — the keyframes at the frame phases, the step (stride) length, the
 //! keyframes' swing-ankle heights and the step duration.
 
@@ -123,7 +123,7 @@ fn sunk_foot(points: &LegPoints, phase: f64, ball_height: f64) -> f64 {
 
 /// The keyframes and derived gait measures of one body at one speed.
 #[derive(Debug, Clone, PartialEq)]
-pub struct GaitProfile {
+pub struct BodyGait {
     speed: Speed,
     /// `keys[swing.index()][i]` = F_swing(i / n_φ), i = 0..=n_φ.
     keys: [Vec<Keyframe>; 2],
@@ -138,7 +138,7 @@ pub struct GaitProfile {
     landing: [DVec2; 2],
 }
 
-impl GaitProfile {
+impl BodyGait {
     /// Samples `source` at `speed` for the body of `skeleton` and simulates one straight
     /// keyframe step on a flat floor (the stance foot rolling over heel and toe) to measure
     /// the swing heel's travel per step (the stride, w of SPEC B2) and the swing ankle's
@@ -147,7 +147,7 @@ impl GaitProfile {
     /// # Errors
     /// The source's errors ([`Error::MissingSpeed`], …); [`Error::DegenerateGait`] if the
     /// keyframes do not carry the swing foot forward.
-    pub fn new(skeleton: &Skeleton, source: &dyn GaitSource, speed: Speed) -> Result<GaitProfile> {
+    pub fn new(skeleton: &Skeleton, source: &dyn GaitSource, speed: Speed) -> Result<BodyGait> {
         let mut keys: [Vec<Keyframe>; 2] = [Vec::new(), Vec::new()];
         for swing in [Side::Right, Side::Left] {
             keys[swing.index()] = (0..=FRAMES_PER_STEP)
@@ -203,7 +203,7 @@ impl GaitProfile {
                 message: format!("step duration {step_duration}"),
             });
         }
-        Ok(GaitProfile { speed, keys, stride, step_duration, ankle_heights, progress, landing })
+        Ok(BodyGait { speed, keys, stride, step_duration, ankle_heights, progress, landing })
     }
 
     /// The speed class.
