@@ -48,8 +48,12 @@ fn a_tools_own_building_is_routed_and_walked_through_the_public_traits() {
         assert!(walk.reached, "from {start}: {:?}", walk.stop);
         // No step turns more than θ_turn^max, and the first ones barely turn: the goal
         // lies ahead (routegraph's geometry tests hold S^0 to that from any start).
-        let max_turn = WalkOptions::default().max_turn;
-        assert!(walk.max_turn <= max_turn + 1e-9, "from {start}: turn {}", walk.max_turn);
+        let max_turn_rad = WalkOptions::default().max_turn_rad;
+        assert!(
+            walk.max_turn_rad <= max_turn_rad + 1e-9,
+            "from {start}: turn {}",
+            walk.max_turn_rad
+        );
         for s in walk.steps.iter().take(3) {
             assert!(s.turn.abs() < 20f64.to_radians(), "from {start}: first steps turn {}", s.turn);
         }
@@ -57,9 +61,9 @@ fn a_tools_own_building_is_routed_and_walked_through_the_public_traits() {
         // little).
         let straight = start.distance(goal.truncate());
         assert!(
-            walk.path_length <= straight * 1.12,
+            walk.path_length_m <= straight * 1.12,
             "from {start}: {} m for {straight} m",
-            walk.path_length
+            walk.path_length_m
         );
         // Every heel on the tool's own surface.
         for s in &walk.steps {

@@ -369,14 +369,14 @@ impl Evaluator {
             steps: walk.as_ref().map(|w| w.steps.len()),
             path_length_m: walk
                 .as_ref()
-                .map(|w| w.path_length)
+                .map(|w| w.path_length_m)
                 .or_else(|| plan.map(|p| p.summary().length_m.unwrap_or(p.route.length_m))),
-            walk_time_s: walk.as_ref().map(|w| w.walk_time),
+            walk_time_s: walk.as_ref().map(|w| w.walk_time_s),
             min_clear_width_m: figure("route/min clear width").map(|f| f.measured),
             min_clear_width_at: figure("route/min clear width").map(|f| f.location),
             min_toe_clearance_m: figure("walk/toe clearance").map(|f| f.measured),
             min_body_clearance_m: figure("body/clearance").map(|f| f.measured),
-            max_turn_deg: walk.as_ref().map(|w| w.max_turn.to_degrees()),
+            max_turn_deg: walk.as_ref().map(|w| w.max_turn_rad.to_degrees()),
             turns_over_30: figure("walk/turns over 30 deg").map(|f| f.measured as usize),
             violations: count(Severity::Violation),
             warnings: count(Severity::Warning),

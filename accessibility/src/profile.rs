@@ -287,9 +287,9 @@ impl Profile {
     pub fn walk_options(&self) -> WalkOptions {
         let max_step = self.max_step_m() + self.route.height_tolerance_m;
         WalkOptions {
-            max_turn: self.max_turn_deg.to_radians(),
+            max_turn_rad: self.max_turn_deg.to_radians(),
             stair_pattern: self.stair_pattern,
-            max_step_height: max_step,
+            max_step_height_m: max_step,
             comfortable_riser_m: max_step,
             swing_path: SwingPath::Keyframes,
             ..WalkOptions::default()

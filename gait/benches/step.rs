@@ -107,7 +107,7 @@ fn bench(c: &mut Criterion) {
         ),
     ];
     let adult_opts =
-        WalkOptions { max_step_height: 0.285, comfortable_riser_m: 0.285, ..opts.clone() };
+        WalkOptions { max_step_height_m: 0.285, comfortable_riser_m: 0.285, ..opts.clone() };
     for (name, surface, from, to, heading) in cases {
         let opts = if name.starts_with("steep") { adult_opts.clone() } else { opts.clone() };
         // walk until the next step is a stair step (or 4 steps on the flat)

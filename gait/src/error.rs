@@ -110,7 +110,7 @@ pub enum Error {
     /// A walk or walker option is unusable.
     #[error("invalid option `{field}` = {value}")]
     InvalidOption {
-        /// The option's field name, e.g. `"max_turn"`.
+        /// The option's field name, e.g. `"max_turn_rad"`.
         field: &'static str,
         /// The rejected value.
         value: f64,

@@ -91,8 +91,8 @@ fn l_shaped_walk_reaches_the_goal_on_an_environment_model() {
     let path = [DVec3::new(0.0, 0.0, z), DVec3::new(4.5, 0.0, z), DVec3::new(4.5, 3.5, z)];
     let walk = walker().walk(m, &path, &WalkOptions::default()).unwrap();
     assert!(walk.reached, "{:?}", walk.stop);
-    assert!(walk.max_turn > 20f64.to_radians());
-    assert!(walk.max_turn <= 40f64.to_radians() + 1e-12);
+    assert!(walk.max_turn_rad > 20f64.to_radians());
+    assert!(walk.max_turn_rad <= 40f64.to_radians() + 1e-12);
     check_heel_strikes(m, &walk);
     // no footprint strays far from the L
     for f in &walk.footprints {
@@ -173,14 +173,14 @@ fn bad_input_gives_typed_errors() {
     assert!(matches!(w.walk(&floor, &[], &o), Err(Error::EmptyTrajectory)));
     let nan = [DVec3::ZERO, DVec3::new(f64::NAN, 0.0, 0.0)];
     assert!(matches!(w.walk(&floor, &nan, &o), Err(Error::NonFiniteTrajectory { index: 1, .. })));
-    let bad = WalkOptions { max_turn: f64::NAN, ..WalkOptions::default() };
+    let bad = WalkOptions { max_turn_rad: f64::NAN, ..WalkOptions::default() };
     assert!(matches!(
         w.walk(&floor, &[DVec3::ZERO], &bad),
-        Err(Error::InvalidOption { field: "max_turn", .. })
+        Err(Error::InvalidOption { field: "max_turn_rad", .. })
     ));
     let bad = WalkOptions { step_scales: vec![], ..WalkOptions::default() };
     assert!(matches!(w.walk(&floor, &[DVec3::ZERO], &bad), Err(Error::InvalidOption { .. })));
-    let bad = WalkOptions { foothold_radius: -0.1, ..WalkOptions::default() };
+    let bad = WalkOptions { foothold_radius_m: -0.1, ..WalkOptions::default() };
     assert!(matches!(w.walk(&floor, &[DVec3::ZERO], &bad), Err(Error::InvalidOption { .. })));
     // a start on no surface
     let mut holey = GridFloor::open(0.0);
@@ -220,13 +220,13 @@ proptest! {
     #[test]
     fn a_turn_per_step_never_exceeds_the_maximum(path in polyline(), max_deg in 10.0f64..60.0) {
         let floor = GridFloor::open(0.0);
-        let opts = WalkOptions { max_turn: max_deg.to_radians(), max_steps: Some(40), ..WalkOptions::default() };
+        let opts = WalkOptions { max_turn_rad: max_deg.to_radians(), max_steps: Some(40), ..WalkOptions::default() };
         let walk = walker().walk(&floor, &path, &opts).unwrap();
         prop_assert!(!walk.steps.is_empty());
         for s in &walk.steps {
-            prop_assert!(s.turn.abs() <= opts.max_turn + 1e-12, "turn {} > {max_deg}", s.turn.to_degrees());
+            prop_assert!(s.turn.abs() <= opts.max_turn_rad + 1e-12, "turn {} > {max_deg}", s.turn.to_degrees());
         }
-        prop_assert!(walk.max_turn <= opts.max_turn + 1e-12);
+        prop_assert!(walk.max_turn_rad <= opts.max_turn_rad + 1e-12);
     }
 
     #[test]

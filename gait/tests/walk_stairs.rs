@@ -19,7 +19,7 @@ fn walker() -> &'static Walker {
 
 /// 0.22 m risers are above the default 0.2 m step height: this profile allows 0.23 m.
 fn options() -> WalkOptions {
-    WalkOptions { max_step_height: 0.23, ..WalkOptions::default() }
+    WalkOptions { max_step_height_m: 0.23, ..WalkOptions::default() }
 }
 
 fn up_and_down(stair: &ProfileSurface) -> ([DVec3; 2], [DVec3; 2]) {

@@ -20,7 +20,7 @@ fn adult() -> &'static (Walker, WalkOptions) {
         // the body's own limit, as accessibility's adult profile sets it, plus 1 cm
         let step = StepCapacity::of(body.dimensions(), AgeGroup::Adult).max_riser_m + 0.01;
         let options = WalkOptions {
-            max_step_height: step,
+            max_step_height_m: step,
             comfortable_riser_m: step,
             ..WalkOptions::default()
         };
@@ -33,7 +33,7 @@ fn check_steps(s: &PlanSurface, walker: &Walker, walk: &Walk, options: &WalkOpti
     let sk = walker.body().skeleton();
     for (k, st) in walk.steps.iter().enumerate() {
         let what = format!("{what} step {k}");
-        assert!(st.turn.abs() <= options.max_turn + 1e-9, "{what}: turn {}", st.turn);
+        assert!(st.turn.abs() <= options.max_turn_rad + 1e-9, "{what}: turn {}", st.turn);
         let pose = walk.motion.poses[100 * (k + 1)];
         let mut w = WorldTransforms::default();
         sk.forward_kinematics(&pose, &mut w);

@@ -369,7 +369,7 @@ mod forwards {
     use super::*;
     use proptest::prelude::*;
 
-    /// The walker's largest turn per step (`gait::WalkOptions::max_turn`'s default, 40°):
+    /// The walker's largest turn per step (`gait::WalkOptions::max_turn_rad`'s default, 40°):
     /// S^0's first segment must not ask for more to set off along the way.
     const TURN_DEG: f64 = 40.0;
 

@@ -34,18 +34,18 @@ impl Criterion for WalkFigures {
         out.push(Finding::info(
             "walk/path length",
             "horizontal pelvis path, sampled at heel strikes",
-            walk.path_length,
+            walk.path_length_m,
             "m",
             end,
-            format!("{:.2} m walked", walk.path_length),
+            format!("{:.2} m walked", walk.path_length_m),
         ));
         out.push(Finding::info(
             "walk/walking time",
             src,
-            walk.walk_time,
+            walk.walk_time_s,
             "s",
             end,
-            format!("{:.1} s walking", walk.walk_time),
+            format!("{:.1} s walking", walk.walk_time_s),
         ));
         let (largest, at) = walk
             .steps

@@ -105,8 +105,8 @@ impl Walker {
         Ok(Walker {
             body,
             gait,
-            // (its tolerance is replaced by the walk's `heel_tolerance` at every solve)
-            posture_solver: Arc::new(method_solver(WalkOptions::default().heel_tolerance)),
+            // (its tolerance is replaced by the walk's `heel_tolerance_m` at every solve)
+            posture_solver: Arc::new(method_solver(WalkOptions::default().heel_tolerance_m)),
             start_solver: Arc::new(CcdIk::default()),
             leg_solver: Arc::new(TwoLinkLegIk::default()),
         })
@@ -114,7 +114,7 @@ impl Walker {
 
     /// This walker with `solver` for B3's target posture F_t: the swing heel onto x_ht
     /// from the keyframe posture, by [`IkSolver::solve_within`] to the walk's
-    /// [`WalkOptions::heel_tolerance`] d_h, a few solves per try (stance-knee trials,
+    /// [`WalkOptions::heel_tolerance_m`] d_h, a few solves per try (stance-knee trials,
     /// toes levelled between solves). The walker keeps the returned pose and judges it by
     /// its own forward kinematics; what else moves is the solver's business (the default,
     /// [`method_solver`], keeps the hips symmetric and the stance toe planted, the pelvis
@@ -185,13 +185,13 @@ impl Walker {
         let heel = leg_points_of(sk, &pose, stance).heel;
         // (a heel in a hole of a sparse scan stands on the floor around it)
         let support =
-            footing::support_near(surface, heel.truncate(), position.z, options.max_step_height)
+            footing::support_near(surface, heel.truncate(), position.z, options.max_step_height_m)
                 .ok_or(Error::StartOffSurface { position })?;
         pose.root_position.z += support.z - heel.z;
         // The keyframe's trailing toe need not touch the floor exactly (mean joint angles on
         // this body's proportions): put it there with the leg's IK, the pelvis fixed.
         let toe = leg_points_of(sk, &pose, first_swing).toe_tip;
-        if let Some(floor) = surface.support(toe.truncate(), support.z, options.max_step_height) {
+        if let Some(floor) = surface.support(toe.truncate(), support.z, options.max_step_height_m) {
             if (toe.z - floor.z).abs() > 1e-3 {
                 let target = DVec3::new(toe.x, toe.y, floor.z);
                 let goal = IkGoal { side: first_swing, effector: FootPoint::ToeTip, target };

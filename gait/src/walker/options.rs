@@ -47,12 +47,12 @@ pub enum ProbeRule {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WalkOptions {
     /// θ_turn^max, the largest turn per step, radians (the paper: 40°).
-    pub max_turn: f64,
+    pub max_turn_rad: f64,
     /// Radius of the foothold search cylinder C_F, m.
-    pub foothold_radius: f64,
+    pub foothold_radius_m: f64,
     /// The profile's largest step height: C_F reaches this far above and below the stance
     /// surface, m.
-    pub max_step_height: f64,
+    pub max_step_height_m: f64,
     /// The foothold rule's fewest points inside C_F (default 3): a region with fewer
     /// there (`pointenv::RegionHit::count`) is no foothold, so an environment that is not
     /// a scan must count its surface samples, not report one hit per region.
@@ -61,12 +61,12 @@ pub struct WalkOptions {
     /// foothold is found (or it cannot be reached) the next, shorter one is tried.
     pub step_scales: Vec<f64>,
     /// d_h: the swing heel must land this close to its target, m (5 mm).
-    pub heel_tolerance: f64,
+    pub heel_tolerance_m: f64,
     /// The leg that swings first.
     pub first_swing: Side,
     /// The goal counts as reached when the pelvis is this close to it (horizontally), m;
     /// `None`: one step length.
-    pub goal_tolerance: Option<f64>,
+    pub goal_tolerance_m: Option<f64>,
     /// Resampling of the trajectory.
     pub resample: Resample,
     /// Most steps before giving up; `None`: three times the trajectory's length in steps,
@@ -113,14 +113,14 @@ pub const STAIR_CLEARANCE: f64 = 0.04;
 impl Default for WalkOptions {
     fn default() -> WalkOptions {
         WalkOptions {
-            max_turn: 40f64.to_radians(),
-            foothold_radius: 0.1,
-            max_step_height: 0.2,
+            max_turn_rad: 40f64.to_radians(),
+            foothold_radius_m: 0.1,
+            max_step_height_m: 0.2,
             min_foothold_points: 3,
             step_scales: vec![1.0, 0.8, 0.6, 0.4],
-            heel_tolerance: 0.005,
+            heel_tolerance_m: 0.005,
             first_swing: Side::Right,
-            goal_tolerance: None,
+            goal_tolerance_m: None,
             resample: Resample::Auto,
             max_steps: None,
             swing_path: SwingPath::Linear,
@@ -146,13 +146,13 @@ impl WalkOptions {
                 Err(Error::InvalidOption { field, value: v })
             }
         };
-        positive("max_turn", self.max_turn)?;
-        if self.max_turn > std::f64::consts::PI {
-            return Err(Error::InvalidOption { field: "max_turn", value: self.max_turn });
+        positive("max_turn_rad", self.max_turn_rad)?;
+        if self.max_turn_rad > std::f64::consts::PI {
+            return Err(Error::InvalidOption { field: "max_turn_rad", value: self.max_turn_rad });
         }
-        positive("foothold_radius", self.foothold_radius)?;
-        positive("max_step_height", self.max_step_height)?;
-        positive("heel_tolerance", self.heel_tolerance)?;
+        positive("foothold_radius_m", self.foothold_radius_m)?;
+        positive("max_step_height_m", self.max_step_height_m)?;
+        positive("heel_tolerance_m", self.heel_tolerance_m)?;
         positive("comfortable_riser_m", self.comfortable_riser_m)?;
         if !(self.stair_clearance_m.is_finite() && self.stair_clearance_m >= 0.0) {
             return Err(Error::InvalidOption {
@@ -169,8 +169,8 @@ impl WalkOptions {
                 return Err(Error::InvalidOption { field: "step_scales", value: s });
             }
         }
-        if let Some(t) = self.goal_tolerance {
-            positive("goal_tolerance", t)?;
+        if let Some(t) = self.goal_tolerance_m {
+            positive("goal_tolerance_m", t)?;
         }
         if let Resample::Spacing(s) = self.resample {
             positive("resample", s)?;

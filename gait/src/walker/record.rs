@@ -115,7 +115,7 @@ pub enum StopReason {
         /// The closest the heel came, m.
         error: f64,
     },
-    /// A riser higher than the profile's step height (`max_step_height`) is in the way.
+    /// A riser higher than the profile's step height (`max_step_height_m`) is in the way.
     StepTooHigh {
         /// Index of the step that could not be taken.
         step: usize,
@@ -190,11 +190,11 @@ pub struct Walk {
     /// Why the walk stopped short, if it did.
     pub stop: Option<StopReason>,
     /// The largest |θ_turn| of the walk, radians.
-    pub max_turn: f64,
+    pub max_turn_rad: f64,
     /// Horizontal length of the pelvis path, sampled at every heel strike, m.
-    pub path_length: f64,
+    pub path_length_m: f64,
     /// Simulated walking time, s.
-    pub walk_time: f64,
+    pub walk_time_s: f64,
     /// Time per stage, summed over the steps, s.
     pub timings: StageTimings,
     /// Total time generating steps, s.
@@ -274,9 +274,9 @@ impl Walk {
                 .iter()
                 .map(|f| FootprintSummary { position: f.position.to_array(), side: f.side })
                 .collect(),
-            max_turn_deg: self.max_turn.to_degrees(),
-            path_length_m: self.path_length,
-            walk_time_s: self.walk_time,
+            max_turn_deg: self.max_turn_rad.to_degrees(),
+            path_length_m: self.path_length_m,
+            walk_time_s: self.walk_time_s,
             seconds,
             stop: self.stop,
             speed: self.speed,

@@ -79,7 +79,7 @@ impl Walker {
         }
         let turn = self
             .wanted_turn(state, reach_target, options)
-            .clamp(-options.max_turn, options.max_turn);
+            .clamp(-options.max_turn_rad, options.max_turn_rad);
         self.foothold_turning(surface, foothold, state, turn, scale, options)
     }
 
@@ -114,7 +114,7 @@ impl Walker {
         options: &WalkOptions,
         join: bool,
     ) -> Result<FootholdSearch> {
-        if !(turn.abs() <= options.max_turn + 1e-12) {
+        if !(turn.abs() <= options.max_turn_rad + 1e-12) {
             return Err(Error::InvalidOption { field: "turn", value: turn });
         }
         let sk = self.body.skeleton();
@@ -140,8 +140,8 @@ impl Walker {
             stride: self.gait.stride() * scale,
             probe: FootholdProbe {
                 point: at(fwd).extend(stance_z),
-                radius: options.foothold_radius,
-                half_height: options.max_step_height,
+                radius: options.foothold_radius_m,
+                half_height: options.max_step_height_m,
             },
             hit: None,
             stair: None,
@@ -159,7 +159,7 @@ impl Walker {
             // Beside the stance heel, moved back if the next riser up is nearer on this
             // foot's line (a scanned tread's edge is ragged across the stair). Only the
             // forefoot's half is searched: behind it, going down, lies the nosing above.
-            let reach_up = options.max_step_height + RISER_MIN;
+            let reach_up = options.max_step_height_m + RISER_MIN;
             let from = at(0.0).extend(stance_z);
             let edge = terrain::first_higher(surface, from, v, 0.5 * foot, foot, reach_up);
             let heel = toe_clear_of(0.0, (edge < foot).then_some(edge), foot);
@@ -186,13 +186,13 @@ impl Walker {
             (line + start * v).extend(stance_z),
             v,
             reach - start,
-            options.max_step_height,
+            options.max_step_height_m,
         );
         profile.shift(start);
         profile.drop_notches(MIN_TREAD);
         if riser_in_reach(&profile, fwd, foot).is_some() {
             let r = profile.risers[0];
-            if r.rise().abs() > options.max_step_height {
+            if r.rise().abs() > options.max_step_height_m {
                 search.blocked = Some(BlockedRiser {
                     riser_m: r.rise(),
                     at: at(r.distance).extend(r.from.max(r.to)),
@@ -349,7 +349,7 @@ impl Walker {
         let foot = flat_foot_length(self.body.skeleton(), state.swing);
         let origin = state.stance_heel + (0.5 * foot * dir).extend(0.0);
         let reach = self.gait.landing(state.swing).x * REACH_SLACK;
-        crate::stairs::flight_ahead(surface, origin, dir, reach, options.max_step_height)
+        crate::stairs::flight_ahead(surface, origin, dir, reach, options.max_step_height_m)
     }
 
     /// The turn toward `reach_target` before clamping to θ_turn^max (radians, + left),

@@ -112,7 +112,7 @@ impl Walker {
         // Over a riser the pelvis height is set first and the legs solved in closed form
         // (module `stair_posture`); the CCD search stays as the fallback.
         let direct = search.stair.and_then(|_| {
-            let (leg, tol) = (&*self.leg_solver, options.heel_tolerance);
+            let (leg, tol) = (&*self.leg_solver, options.heel_tolerance_m);
             stair_posture(
                 sk,
                 leg,
@@ -133,7 +133,7 @@ impl Walker {
         let ik = PostureIk {
             solver: &*self.posture_solver,
             leg: &*self.leg_solver,
-            tolerance: options.heel_tolerance,
+            tolerance: options.heel_tolerance_m,
         };
         let posture = target_posture(
             sk,
@@ -188,8 +188,8 @@ impl Walker {
         // overshooting the corner: on a switchback landing a full stride lands off it.
         let wanted = if square.is_some() { 0.0 } else { wanted_turn.abs() };
         let shortest = options.step_scales.iter().copied().fold(f64::INFINITY, f64::min);
-        let corner_cap = if wanted > options.max_turn {
-            (options.max_turn / wanted).max(shortest)
+        let corner_cap = if wanted > options.max_turn_rad {
+            (options.max_turn_rad / wanted).max(shortest)
         } else {
             f64::INFINITY
         };
@@ -202,8 +202,8 @@ impl Walker {
         // The turn toward the reach target (squared to the flight) first; where no step
         // length of it finds ground (a landing that turns, winders, a narrow stair's open
         // side), half that turn, then straight on: the next step turns the rest.
-        let toward = wanted_turn.clamp(-options.max_turn, options.max_turn);
-        let turn = square.map_or(toward, |t| t.clamp(-options.max_turn, options.max_turn));
+        let toward = wanted_turn.clamp(-options.max_turn_rad, options.max_turn_rad);
+        let turn = square.map_or(toward, |t| t.clamp(-options.max_turn_rad, options.max_turn_rad));
         let mut turns = vec![turn];
         if turn.abs() > FALLBACK_TURN_MIN {
             turns.extend([0.5 * turn, 0.0]);
@@ -288,7 +288,7 @@ impl Walker {
                 step: state.steps,
                 riser_m: b.riser_m,
                 at: b.at,
-                limit_m: options.max_step_height,
+                limit_m: options.max_step_height_m,
             }));
         }
         Ok(StepOutcome::Stopped(match unreachable {
@@ -347,7 +347,7 @@ impl Walker {
         let footing = Footing {
             target_z: hit.target.z,
             rise,
-            max_step: options.max_step_height,
+            max_step: options.max_step_height_m,
             grade: search.landing_grade,
             overhang: overhang || rise < 0.0,
         };
@@ -496,7 +496,7 @@ impl Walker {
                     [(i, p.toe_tip), (i, p.toe_joint)]
                 });
             let floor = |i: usize| curves.swing_floor[i];
-            let c = clearance(surface, toes, exact, options.max_step_height, floor);
+            let c = clearance(surface, toes, exact, options.max_step_height_m, floor);
             timings.b5 += t.elapsed().as_secs_f64();
             let short = 0.5 * options.stair_clearance_m - c;
             match ground.as_mut() {

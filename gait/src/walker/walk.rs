@@ -63,7 +63,7 @@ impl Walker {
         let path = resample(trajectory, spacing);
         let n = path.len();
         let goal = path[n - 1];
-        let tolerance = options.goal_tolerance.unwrap_or(step_length);
+        let tolerance = options.goal_tolerance_m.unwrap_or(step_length);
         let length: f64 = path.windows(2).map(|w| (w[1] - w[0]).length()).sum();
         let max_steps =
             options.max_steps.unwrap_or(((3.0 * length / step_length).ceil() as usize) + 20);
@@ -82,8 +82,8 @@ impl Walker {
         let mut steps = Vec::new();
         let mut timings = StageTimings::default();
         let mut step_seconds = 0.0;
-        let mut max_turn: f64 = 0.0;
-        let mut path_length = 0.0;
+        let mut max_turn_rad: f64 = 0.0;
+        let mut path_length_m = 0.0;
         let mut k = 0;
         let pass_radius = step_length / 2.0;
         let mut stop = None;
@@ -114,8 +114,8 @@ impl Walker {
             match outcome {
                 StepOutcome::Stepped(step) => {
                     let next = self.advance(&state, &step);
-                    path_length += (next.pose.root_position - pelvis).truncate().length();
-                    max_turn = max_turn.max(step.turn.abs());
+                    path_length_m += (next.pose.root_position - pelvis).truncate().length();
+                    max_turn_rad = max_turn_rad.max(step.turn.abs());
                     timings.add(&step.timings);
                     footprints.push(Footprint { position: step.heel_strike, side: step.side });
                     steps.push(StepRecord {
@@ -138,16 +138,16 @@ impl Walker {
                 }
             }
         }
-        let walk_time = steps.len() as f64 * self.gait.step_duration();
+        let walk_time_s = steps.len() as f64 * self.gait.step_duration();
         Ok(Walk {
             motion,
             steps,
             footprints,
             reached,
             stop,
-            max_turn,
-            path_length,
-            walk_time,
+            max_turn_rad,
+            path_length_m,
+            walk_time_s,
             timings,
             step_seconds,
             speed: self.gait.speed(),
