@@ -352,6 +352,9 @@ impl IkSolver for CountingIk {
     }
 }
 
+/// The rule of [`StepCount`]'s finding: a tool names its own rules.
+pub const STEP_COUNT_RULE: &str = "tool/step count";
+
 /// A criterion of the tool's own: how many steps the walk took, as an information finding.
 pub struct StepCount;
 
@@ -364,7 +367,7 @@ impl Criterion for StepCount {
         let Some(walk) = ctx.walk else { return };
         let at = walk.steps.last().map_or(ctx.to, |s| s.heel_strike);
         out.push(Finding::info(
-            "tool/step count",
+            STEP_COUNT_RULE,
             "the tool's own criterion",
             walk.steps.len() as f64,
             "steps",

@@ -435,7 +435,9 @@ fn write_place_pictures(
 
 /// Findings measured on the moving body rather than on the building.
 fn is_about_body(f: &Finding) -> bool {
-    f.rule.contains("toe") || f.rule.contains("body")
+    use accessibility::rule_ids::{body, walk};
+    [walk::TOE_CLEARANCE, walk::TOE_CLEARANCE_OVER_NOSINGS, body::CLEARANCE]
+        .contains(&f.rule.as_str())
 }
 
 fn severity_name(s: Severity) -> &'static str {

@@ -9,8 +9,8 @@
 #[path = "../examples/own_environment.rs"]
 mod own_environment;
 
-use own_environment::{evaluate, StepsBuilding};
-use scanwalk::accessibility::Severity;
+use own_environment::{evaluate, StepsBuilding, STEP_COUNT_RULE};
+use scanwalk::accessibility::{rule_ids, Severity};
 use scanwalk::dhm::{Body, Sex};
 use scanwalk::gait::{Speed, WalkOptions, Walker};
 use scanwalk::glam::{DVec2, DVec3};
@@ -86,12 +86,11 @@ fn a_tools_own_building_is_evaluated_with_its_own_cost_solver_and_criterion() {
         assert!(run.cost_calls > 0, "the tool's route cost was not asked");
         assert!(run.ik_calls > 0, "the tool's IK solver was not asked");
         // The tool's criterion, with the walk's step count.
-        let own: Vec<_> = e.findings_of("tool/step count").collect();
+        let own: Vec<_> = e.findings_of(STEP_COUNT_RULE).collect();
         assert_eq!(own.len(), 1, "{:?}", e.findings);
         assert_eq!(own[0].measured, e.steps.expect("steps") as f64);
         // The stair, known only from the tool's BuildingFeatures, is audited.
-        let risers: Vec<_> =
-            e.findings.iter().filter(|f| f.rule.contains("504.2 riser height")).collect();
+        let risers: Vec<_> = e.findings_of(rule_ids::ada2010::RISER_HEIGHT).collect();
         if too_high {
             assert!(
                 risers.iter().any(

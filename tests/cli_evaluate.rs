@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use scanwalk::accessibility::rule_ids;
 use serde_json::Value;
 
 fn scanwalk(args: &[&str]) -> (i32, String, String) {
@@ -188,9 +189,9 @@ fn evaluate_audits_the_stair_for_a_walker_and_a_refused_wheelchair() {
     };
     for e in all {
         let who = e["profile"].as_str().unwrap_or("?");
-        let treads = violation(e, "ada2010/504.2 tread depth");
+        let treads = violation(e, rule_ids::ada2010::TREAD_DEPTH);
         assert!(treads.iter().any(|t| (t - going).abs() <= 0.01), "{who}: treads {treads:?}");
-        let risers = violation(e, "ada2010/504.2 riser height");
+        let risers = violation(e, rule_ids::ada2010::RISER_HEIGHT);
         assert!(risers.iter().any(|r| (r - riser).abs() <= 0.01), "{who}: risers {risers:?}");
     }
     let chair = all.iter().find(|e| e["profile"] == "wheelchair").expect("wheelchair");
@@ -198,7 +199,7 @@ fn evaluate_audits_the_stair_for_a_walker_and_a_refused_wheelchair() {
     let reason = chair["reason"].as_str().unwrap_or_default();
     assert!(reason.contains("stair 0, whose riser 0"), "{reason}");
     let blocking = &chair["findings"][0];
-    assert_eq!(blocking["rule"], "route/reachable", "{blocking}");
+    assert_eq!(blocking["rule"], rule_ids::route::REACHABLE, "{blocking}");
     assert_eq!(blocking["element"], "stair 0 riser 0", "{blocking}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -13,6 +13,7 @@ use crate::criteria::{blockers, default_criteria, refusal_reason, Criterion};
 use crate::error::{Error, Result};
 use crate::finding::{Finding, Severity};
 use crate::profile::Profile;
+use crate::rule_ids;
 use crate::rules::RuleSet;
 use crate::seconds::Seconds;
 
@@ -372,12 +373,12 @@ impl Evaluator {
                 .map(|w| w.path_length_m)
                 .or_else(|| plan.map(|p| p.summary().length_m.unwrap_or(p.route.length_m))),
             walk_time_s: walk.as_ref().map(|w| w.walk_time_s),
-            min_clear_width_m: figure("route/min clear width").map(|f| f.measured),
-            min_clear_width_at: figure("route/min clear width").map(|f| f.location),
-            min_toe_clearance_m: figure("walk/toe clearance").map(|f| f.measured),
-            min_body_clearance_m: figure("body/clearance").map(|f| f.measured),
+            min_clear_width_m: figure(rule_ids::route::MIN_CLEAR_WIDTH).map(|f| f.measured),
+            min_clear_width_at: figure(rule_ids::route::MIN_CLEAR_WIDTH).map(|f| f.location),
+            min_toe_clearance_m: figure(rule_ids::walk::TOE_CLEARANCE).map(|f| f.measured),
+            min_body_clearance_m: figure(rule_ids::body::CLEARANCE).map(|f| f.measured),
             max_turn_deg: walk.as_ref().map(|w| w.max_turn_rad.to_degrees()),
-            turns_over_30: figure("walk/turns over 30 deg").map(|f| f.measured as usize),
+            turns_over_30: figure(rule_ids::walk::TURNS_OVER_30_DEG).map(|f| f.measured as usize),
             violations: count(Severity::Violation),
             warnings: count(Severity::Warning),
             cannot_tell: count(Severity::CannotTell),

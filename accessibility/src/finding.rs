@@ -70,18 +70,19 @@ pub struct Finding {
 }
 
 impl Finding {
-    /// A figure: severity info, no limit.
+    /// A figure: severity info, no limit. The rule may be built at run time
+    /// (`format!("tool/{name}")`); the built-in ones are in [`crate::rule_ids`].
     pub fn info(
-        rule: &str,
-        source: &str,
+        rule: impl Into<String>,
+        source: impl Into<String>,
         measured: f64,
         unit: &str,
         location: DVec3,
         message: String,
     ) -> Finding {
         Finding {
-            rule: rule.to_string(),
-            source: source.to_string(),
+            rule: rule.into(),
+            source: source.into(),
             severity: Severity::Info,
             measured,
             uncertainty: None,
@@ -94,7 +95,8 @@ impl Finding {
         }
     }
 
-    /// A finding against a limit with the given severity.
+    /// A finding against a limit of a rule set with the given severity; for a rule named at
+    /// run time, [`Finding::info`] then [`Finding::against_limit`].
     pub fn against(
         limit: &Limit,
         severity: Severity,
@@ -104,19 +106,15 @@ impl Finding {
         location: DVec3,
         message: String,
     ) -> Finding {
-        Finding {
-            rule: limit.rule.to_string(),
-            source: limit.source.to_string(),
-            severity,
-            measured,
-            uncertainty: None,
-            needed_uncertainty: None,
-            limit: Some(limit_value),
-            unit: unit.to_string(),
-            location: location.to_array(),
-            element: None,
-            message,
-        }
+        Finding::info(limit.rule, limit.source, measured, unit, location, message)
+            .against_limit(limit_value, severity)
+    }
+
+    /// Judges the finding against `limit` (in `unit`) with the given severity.
+    pub fn against_limit(mut self, limit: f64, severity: Severity) -> Finding {
+        self.limit = Some(limit);
+        self.severity = severity;
+        self
     }
 
     /// Names the building element.

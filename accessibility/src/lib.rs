@@ -42,6 +42,7 @@ pub mod many;
 pub mod place;
 pub mod profile;
 pub mod report;
+pub mod rule_ids;
 pub mod rules;
 pub mod seconds;
 pub mod uncertainty;

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::rule_ids;
 
 /// One limit of a rule set: its value, the rule's short name and the clause it comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -215,7 +216,7 @@ pub struct Limits {
 
 const IBC_UNIFORMITY: Limit = Limit {
     value: UNIFORMITY_M,
-    rule: "ibc2018/1011.5.4 riser and tread uniformity",
+    rule: rule_ids::ibc2018::RISER_AND_TREAD_UNIFORMITY,
     source: "IBC 2018 §1011.5.4 (dimensional uniformity, 3/8 in = 9.5 mm); ADA 2010 §504.2 asks for uniform risers and treads",
 };
 
@@ -223,71 +224,71 @@ const IBC_UNIFORMITY: Limit = Limit {
 pub const ADA2010: Limits = Limits {
     clear_width: Limit {
         value: ada2010::CLEAR_WIDTH_M,
-        rule: "ada2010/403.5.1 clear width",
+        rule: rule_ids::ada2010::CLEAR_WIDTH,
         source: "2010 ADA Standards §403.5.1 (36 in = 915 mm)",
     },
     short_narrowing_m: ada2010::SHORT_NARROWING_LENGTH_M,
     door_width: Limit {
         value: ada2010::DOOR_CLEAR_WIDTH_M,
-        rule: "ada2010/404.2.3 door clear width",
+        rule: rule_ids::ada2010::DOOR_CLEAR_WIDTH,
         source:
             "2010 ADA Standards §404.2.3 (32 in = 815 mm); §403.5.1 exception for 24 in of length",
     },
     level_change: Limit {
         value: ada2010::LEVEL_CHANGE_VERTICAL_M,
-        rule: "ada2010/303.2 vertical level change",
+        rule: rule_ids::ada2010::VERTICAL_LEVEL_CHANGE,
         source: "2010 ADA Standards §303.2 (1/4 in = 6.4 mm vertical)",
     },
     level_change_bevelled: Some(Limit {
         value: ada2010::LEVEL_CHANGE_BEVELLED_M,
-        rule: "ada2010/303.3 bevelled level change",
+        rule: rule_ids::ada2010::BEVELLED_LEVEL_CHANGE,
         source:
             "2010 ADA Standards §303.3 (1/2 in = 13 mm, bevel 1:2); §303.4 higher changes ramped",
     }),
     running_slope: Some(Limit {
         value: ada2010::RUNNING_SLOPE,
-        rule: "ada2010/403.3 running slope",
+        rule: rule_ids::ada2010::RUNNING_SLOPE,
         source: "2010 ADA Standards §403.3 (1:20)",
     }),
     cross_slope: Some(Limit {
         value: ada2010::CROSS_SLOPE,
-        rule: "ada2010/403.3 cross slope",
+        rule: rule_ids::ada2010::CROSS_SLOPE,
         source: "2010 ADA Standards §403.3, §405.3 (1:48)",
     }),
     ramp_slope: Limit {
         value: ada2010::RAMP_SLOPE,
-        rule: "ada2010/405.2 ramp running slope",
+        rule: rule_ids::ada2010::RAMP_RUNNING_SLOPE,
         source: "2010 ADA Standards §405.2 (1:12)",
     },
     short_ramp: None,
     ramp_rise_per_run: Limit {
         value: ada2010::RAMP_RISE_PER_RUN_M,
-        rule: "ada2010/405.6 ramp rise per run",
+        rule: rule_ids::ada2010::RAMP_RISE_PER_RUN,
         source: "2010 ADA Standards §405.6 (30 in = 760 mm)",
     },
     landing_length: Limit {
         value: ada2010::LANDING_LENGTH_M,
-        rule: "ada2010/405.7.3 landing length",
+        rule: rule_ids::ada2010::LANDING_LENGTH,
         source: "2010 ADA Standards §405.7.3 (60 in = 1525 mm)",
     },
     ramp_width: Limit {
         value: ada2010::RAMP_WIDTH_M,
-        rule: "ada2010/405.5 ramp clear width",
+        rule: rule_ids::ada2010::RAMP_CLEAR_WIDTH,
         source: "2010 ADA Standards §405.5 (36 in = 915 mm)",
     },
     riser_min: Some(Limit {
         value: ada2010::RISER_MIN_M,
-        rule: "ada2010/504.2 riser height",
+        rule: rule_ids::ada2010::RISER_HEIGHT,
         source: "2010 ADA Standards §504.2 (risers 4–7 in = 100–180 mm)",
     }),
     riser_max: Limit {
         value: ada2010::RISER_MAX_M,
-        rule: "ada2010/504.2 riser height",
+        rule: rule_ids::ada2010::RISER_HEIGHT,
         source: "2010 ADA Standards §504.2 (risers 4–7 in = 100–180 mm)",
     },
     tread_min: Limit {
         value: ada2010::TREAD_MIN_M,
-        rule: "ada2010/504.2 tread depth",
+        rule: rule_ids::ada2010::TREAD_DEPTH,
         source: "2010 ADA Standards §504.2 (treads 11 in = 280 mm minimum)",
     },
     guidance_riser_max: None,
@@ -295,28 +296,28 @@ pub const ADA2010: Limits = Limits {
     uniformity: IBC_UNIFORMITY,
     stair_width: Limit {
         value: ibc2018::STAIR_WIDTH_SMALL_LOAD_M,
-        rule: "ibc2018/1011.2 stair width",
+        rule: rule_ids::ibc2018::STAIR_WIDTH,
         source: "IBC 2018 §1011.2 (44 in = 1118 mm; exception 1: 36 in = 914 mm for an occupant load under 50), ADA 2010 §504 has no stair width",
     },
     guidance_stair_width: Some(Limit {
         value: ibc2018::STAIR_WIDTH_M,
-        rule: "ibc2018/1011.2 stair width",
+        rule: rule_ids::ibc2018::STAIR_WIDTH,
         source: "IBC 2018 §1011.2 (44 in = 1118 mm; 36 in = 914 mm only for an occupant load under 50: a warning, the load is not known from a scan)",
     }),
     flight_rise: Limit {
         value: ibc2018::FLIGHT_RISE_M,
-        rule: "ibc2018/1011.8 flight rise",
+        rule: rule_ids::ibc2018::FLIGHT_RISE,
         source: "IBC 2018 §1011.8 (12 ft = 3658 mm of rise between floors or landings)",
     },
     stair_landing_length: Limit {
         value: ibc2018::LANDING_LENGTH_MAX_M,
-        rule: "ibc2018/1011.6 stair landing length",
+        rule: rule_ids::ibc2018::STAIR_LANDING_LENGTH,
         source: "IBC 2018 §1011.6 (landing depth at least the stair width, 48 in = 1219 mm enough for a straight run)",
     },
     stair_landing_follows_width: true,
     turning_diameter: Limit {
         value: ada2010::TURNING_DIAMETER_M,
-        rule: "ada2010/304.3.1 turning space",
+        rule: rule_ids::ada2010::TURNING_SPACE,
         source: "2010 ADA Standards §304.3.1 (circle of 60 in = 1525 mm)",
     },
 };
@@ -325,18 +326,18 @@ pub const ADA2010: Limits = Limits {
 pub const JAPAN: Limits = Limits {
     clear_width: Limit {
         value: japan::CORRIDOR_WIDTH_M,
-        rule: "japan/18-2-3 corridor width",
+        rule: rule_ids::japan::CORRIDOR_WIDTH,
         source: "バリアフリー法施行令 第18条第2項第三号イ (移動等円滑化経路の廊下等 120 cm 以上)",
     },
     short_narrowing_m: japan::SHORT_NARROWING_LENGTH_M,
     door_width: Limit {
         value: japan::DOORWAY_WIDTH_M,
-        rule: "japan/18-2-2 doorway width",
+        rule: rule_ids::japan::DOORWAY_WIDTH,
         source: "バリアフリー法施行令 第18条第2項第二号イ (出入口 80 cm 以上)",
     },
     level_change: Limit {
         value: japan::LEVEL_CHANGE_M,
-        rule: "japan/18-2-1 level change",
+        rule: rule_ids::japan::LEVEL_CHANGE,
         source: "バリアフリー法施行令 第18条第2項第一号 (経路上に階段又は段を設けない); 5 mm counted as level",
     },
     level_change_bevelled: None,
@@ -344,78 +345,78 @@ pub const JAPAN: Limits = Limits {
     cross_slope: None,
     ramp_slope: Limit {
         value: japan::RAMP_SLOPE,
-        rule: "japan/18-2-4 ramp slope",
+        rule: rule_ids::japan::RAMP_SLOPE,
         source: "バリアフリー法施行令 第18条第2項第四号ロ (勾配 1/12 以下)",
     },
     short_ramp: Some((
         Limit {
             value: japan::SHORT_RAMP_SLOPE,
-            rule: "japan/18-2-4 ramp slope",
+            rule: rule_ids::japan::RAMP_SLOPE,
             source: "バリアフリー法施行令 第18条第2項第四号ロ ただし書 (高さ 16 cm 以下は 1/8 以下)",
         },
         japan::SHORT_RAMP_RISE_M,
     )),
     ramp_rise_per_run: Limit {
         value: japan::RAMP_RISE_PER_RUN_M,
-        rule: "japan/18-2-4 ramp rise per run",
+        rule: rule_ids::japan::RAMP_RISE_PER_RUN,
         source: "バリアフリー法施行令 第18条第2項第四号ハ (高さ 75 cm 以内ごとに踊場)",
     },
     landing_length: Limit {
         value: japan::LANDING_LENGTH_M,
-        rule: "japan/18-2-4 landing length",
+        rule: rule_ids::japan::LANDING_LENGTH,
         source: "バリアフリー法施行令 第18条第2項第四号ハ (踏幅 150 cm 以上の踊場)",
     },
     ramp_width: Limit {
         value: japan::RAMP_WIDTH_M,
-        rule: "japan/18-2-4 ramp width",
+        rule: rule_ids::japan::RAMP_WIDTH,
         source: "バリアフリー法施行令 第18条第2項第四号イ (幅 120 cm 以上)",
     },
     riser_min: None,
     riser_max: Limit {
         value: japan::RISER_MAX_M,
-        rule: "japan/bsl23 riser height",
+        rule: rule_ids::japan::RISER_HEIGHT,
         source: "建築基準法施行令 第23条第1項 表(四) (けあげ 22 cm 以下)",
     },
     tread_min: Limit {
         value: japan::TREAD_MIN_M,
-        rule: "japan/bsl23 tread depth",
+        rule: rule_ids::japan::TREAD_DEPTH,
         source: "建築基準法施行令 第23条第1項 表(四) (踏面 21 cm 以上)",
     },
     guidance_riser_max: Some(Limit {
         value: japan::GUIDANCE_RISER_MAX_M,
-        rule: "japan/guidance-4 riser height",
+        rule: rule_ids::japan::GUIDANCE_RISER_HEIGHT,
         source: "建築物移動等円滑化誘導基準 第4条 (けあげ 16 cm 以下)",
     }),
     guidance_tread_min: Some(Limit {
         value: japan::GUIDANCE_TREAD_MIN_M,
-        rule: "japan/guidance-4 tread depth",
+        rule: rule_ids::japan::GUIDANCE_TREAD_DEPTH,
         source: "建築物移動等円滑化誘導基準 第4条 (踏面 30 cm 以上)",
     }),
     uniformity: IBC_UNIFORMITY,
     stair_width: Limit {
         value: japan::STAIR_WIDTH_M,
-        rule: "japan/bsl23 stair width",
+        rule: rule_ids::japan::STAIR_WIDTH,
         source: "建築基準法施行令 第23条第1項 表(四) (階段の幅 75 cm 以上)",
     },
     guidance_stair_width: Some(Limit {
         value: japan::GUIDANCE_STAIR_WIDTH_M,
-        rule: "japan/guidance-4 stair width",
+        rule: rule_ids::japan::GUIDANCE_STAIR_WIDTH,
         source: "建築物移動等円滑化誘導基準 第4条第一号 (幅 140 cm 以上)",
     }),
     flight_rise: Limit {
         value: japan::FLIGHT_RISE_M,
-        rule: "japan/bsl24 flight rise",
+        rule: rule_ids::japan::FLIGHT_RISE,
         source: "建築基準法施行令 第24条第1項 (高さ 4 m 以内ごとに踊場)",
     },
     stair_landing_length: Limit {
         value: japan::STAIR_LANDING_LENGTH_M,
-        rule: "japan/bsl24 stair landing length",
+        rule: rule_ids::japan::STAIR_LANDING_LENGTH,
         source: "建築基準法施行令 第24条第2項 (直階段の踊場の踏幅 1.2 m 以上)",
     },
     stair_landing_follows_width: false,
     turning_diameter: Limit {
         value: japan::TURNING_DIAMETER_M,
-        rule: "japan/18-2-3 turning space",
+        rule: rule_ids::japan::TURNING_SPACE,
         source: "バリアフリー法施行令 第18条第2項第三号ロ; 建築設計標準 (150 cm circle)",
     },
 };

@@ -3,6 +3,7 @@
 
 use std::sync::OnceLock;
 
+use accessibility::rule_ids;
 use accessibility::{Evaluation, Evaluator, Finding, Profile, RuleSet, Severity};
 use glam::{DVec2, DVec3};
 use pointenv::synth::{BuildingTruth, OfficeSpec, ScanOptions, SyntheticBuilding};
@@ -143,12 +144,13 @@ fn the_wheelchair_takes_the_1_12_ramp_without_a_ramp_violation() {
     assert!(e.reachable, "{:?}", e.reason);
     assert!(e.steps.is_none(), "a wheelchair does not walk");
     for f in e.findings.iter().filter(|f| f.is_violation()) {
-        assert!(!f.rule.contains("405.2") && !f.rule.contains("405.6"), "{f:#?}");
+        let ramp = [rule_ids::ada2010::RAMP_RUNNING_SLOPE, rule_ids::ada2010::RAMP_RISE_PER_RUN];
+        assert!(!ramp.contains(&f.rule.as_str()), "{f:#?}");
     }
     // Landings are 1525 mm, the ADA minimum itself: pointenv's landing lengths must come
     // within 10 cm (they decide violation or not at the limit).
     let truth = o.truth.spec.office().expect("an office").ramp_landing_m;
-    for f in e.findings.iter().filter(|f| f.rule == "ada2010/405.7.3 landing length") {
+    for f in e.findings.iter().filter(|f| f.rule == rule_ids::ada2010::LANDING_LENGTH) {
         assert!((f.measured - truth).abs() <= 0.1, "{f:#?}");
     }
 }
@@ -158,18 +160,18 @@ fn the_0_2_m_riser_and_the_0_5_m_steep_ramp_of_the_faulty_office_are_found() {
     let o = faulty();
     let stair = &o.truth.stair;
     let e = run(o, Profile::adult(), RuleSet::Ada2010, "entrance", "top");
-    let v: Vec<_> = violations(&e, "ada2010/504.2 riser height").collect();
+    let v: Vec<_> = violations(&e, rule_ids::ada2010::RISER_HEIGHT).collect();
     assert_eq!(v.len(), 1, "{:#?}", e.findings);
     assert!((v[0].measured - 0.2).abs() <= 0.01, "{}", v[0].measured);
     assert!(inside(v[0], stair.min, stair.max, 0.5), "{:?}", v[0].location);
     let ramp = o.truth.ramp("steep_ramp").expect("ramp");
     let e = run(o, Profile::adult(), RuleSet::Ada2010, "corridor_g", "platform");
-    let v: Vec<_> = violations(&e, "ada2010/405.2 ramp running slope").collect();
+    let v: Vec<_> = violations(&e, rule_ids::ada2010::RAMP_RUNNING_SLOPE).collect();
     assert_eq!(v.len(), 1, "{:#?}", e.findings);
     assert!((v[0].measured - ramp.slope_deg).abs() <= 0.5, "{}", v[0].measured);
     assert!(inside(v[0], ramp.min, ramp.max, 0.5), "{:?}", v[0].location);
     // 0.5 m of rise in one run: within ADA's 760 mm and Japan's 750 mm.
-    assert_eq!(violations(&e, "ada2010/405.6 ramp rise per run").count(), 0);
+    assert_eq!(violations(&e, rule_ids::ada2010::RAMP_RISE_PER_RUN).count(), 0);
 }
 
 #[test]
@@ -177,7 +179,8 @@ fn the_reference_stair_passes() {
     let o = reference();
     let e = run(o, Profile::adult(), RuleSet::Ada2010, "stair_bottom", "stair_top");
     for f in e.findings.iter().filter(|f| f.is_violation()) {
-        assert!(!f.rule.contains("504"), "{f:#?}");
+        let stair = [rule_ids::ada2010::RISER_HEIGHT, rule_ids::ada2010::TREAD_DEPTH];
+        assert!(!stair.contains(&f.rule.as_str()), "{f:#?}");
     }
 }
 
@@ -189,7 +192,7 @@ fn a_wheelchair_cannot_go_up_where_the_stair_is_the_only_way() {
     let reason = e.reason.as_deref().unwrap_or_default();
     assert!(reason.contains("stair"), "{reason}");
     let blocking = e.first_violation().expect("a blocking finding");
-    assert_eq!(blocking.rule, "route/reachable");
+    assert_eq!(blocking.rule, rule_ids::route::REACHABLE);
     assert!(blocking.message.contains("stair"));
 }
 
@@ -248,7 +251,7 @@ fn every_walking_profile_finds_the_narrow_door() {
     for profile in [Profile::adult(), Profile::elderly(), Profile::child()] {
         let name = profile.name.clone();
         let e = run(o, profile, RuleSet::Ada2010, "room_s2", "entrance");
-        let found: Vec<_> = violations(&e, "ada2010/404.2.3 door clear width")
+        let found: Vec<_> = violations(&e, rule_ids::ada2010::DOOR_CLEAR_WIDTH)
             .filter(|f| near(f, door.centre, 0.5))
             .collect();
         assert_eq!(found.len(), 1, "{name}: {:?}", e.findings);

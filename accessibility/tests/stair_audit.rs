@@ -9,6 +9,7 @@
 
 use std::sync::OnceLock;
 
+use accessibility::rule_ids;
 use accessibility::{Evaluation, Evaluator, Finding, Profile, RuleSet, Severity};
 use glam::DVec3;
 use pointenv::synth::{BuildingTruth, OfficeSpec, ScanOptions, SyntheticBuilding};
@@ -84,14 +85,14 @@ fn assert_within_margin(f: &Finding) {
 /// The ADA riser and tread violations of `e`, each within 1 cm of the truth, each with an
 /// uncertainty smaller than its margin.
 fn assert_stair_faults(o: &Office, e: &Evaluation) {
-    for rule in ["ada2010/504.2 tread depth", "ada2010/504.2 riser height"] {
+    for rule in [rule_ids::ada2010::TREAD_DEPTH, rule_ids::ada2010::RISER_HEIGHT] {
         of(e, rule, Severity::Violation).for_each(assert_within_margin);
     }
     let stair = &o.truth.stair;
     let riser = stair.riser_heights.iter().copied().fold(0.0, f64::max);
     let who = &e.profile;
     let treads: Vec<f64> =
-        of(e, "ada2010/504.2 tread depth", Severity::Violation).map(|f| f.measured).collect();
+        of(e, rule_ids::ada2010::TREAD_DEPTH, Severity::Violation).map(|f| f.measured).collect();
     assert_eq!(treads.len(), 1, "{who}: {:#?}", e.findings);
     assert!(
         (treads[0] - stair.going).abs() <= 0.01,
@@ -100,7 +101,7 @@ fn assert_stair_faults(o: &Office, e: &Evaluation) {
         stair.going
     );
     let risers: Vec<f64> =
-        of(e, "ada2010/504.2 riser height", Severity::Violation).map(|f| f.measured).collect();
+        of(e, rule_ids::ada2010::RISER_HEIGHT, Severity::Violation).map(|f| f.measured).collect();
     assert_eq!(risers.len(), 1, "{who}: {:#?}", e.findings);
     assert!((risers[0] - riser).abs() <= 0.01, "{who}: riser {} vs {riser}", risers[0]);
 }
@@ -142,7 +143,7 @@ fn a_wheelchair_is_refused_with_the_stair_and_its_first_riser_named_and_the_stai
         let reason = e.reason.as_deref().unwrap_or_default();
         assert!(reason.contains("stair 0, whose riser 0 of 19"), "{reason}");
         let blocking = e.first_violation().expect("a blocking finding");
-        assert_eq!(blocking.rule, "route/reachable");
+        assert_eq!(blocking.rule, rule_ids::route::REACHABLE);
         assert_eq!(blocking.element.as_deref(), Some("stair 0 riser 0"), "{blocking:#?}");
         // At the first nosing: the stair's foot, within the stair's footprint.
         let s = &o.truth.stair;
@@ -177,15 +178,17 @@ fn japans_numbers_pass_the_treads_and_warn_on_guidance_and_width() {
     let o = shallow();
     let e = run(o, Profile::wheelchair(), RuleSet::Japan, "entrance", "top");
     // 0.26 m ≥ 21 cm and 0.193 m ≤ 22 cm (建築基準法施行令 第23条 表(四)).
-    for rule in ["japan/bsl23 tread depth", "japan/bsl23 riser height", "japan/bsl23 stair width"] {
+    for rule in
+        [rule_ids::japan::TREAD_DEPTH, rule_ids::japan::RISER_HEIGHT, rule_ids::japan::STAIR_WIDTH]
+    {
         assert_eq!(of(&e, rule, Severity::Violation).count(), 0, "{rule}: {:#?}", e.findings);
     }
     // Guidance (誘導基準 第4条): 30 cm treads, 16 cm risers, 140 cm width: warnings.
     let going = o.truth.stair.going;
-    let t: Vec<_> = of(&e, "japan/guidance-4 tread depth", Severity::Warning).collect();
+    let t: Vec<_> = of(&e, rule_ids::japan::GUIDANCE_TREAD_DEPTH, Severity::Warning).collect();
     assert!(t.len() == 1 && (t[0].measured - going).abs() <= 0.01, "{t:#?}");
-    assert_eq!(of(&e, "japan/guidance-4 riser height", Severity::Warning).count(), 1);
-    let w: Vec<_> = of(&e, "japan/guidance-4 stair width", Severity::Warning).collect();
+    assert_eq!(of(&e, rule_ids::japan::GUIDANCE_RISER_HEIGHT, Severity::Warning).count(), 1);
+    let w: Vec<_> = of(&e, rule_ids::japan::GUIDANCE_STAIR_WIDTH, Severity::Warning).collect();
     // pointenv's stair widths are within 5 cm of the truth (its model_features test).
     assert!(w.len() == 1 && (w[0].measured - o.truth.stair.width).abs() <= 0.05, "{w:#?}");
     // The 1.2 m stair passes the IBC's 44 in; its landings are floors: the ground floor
@@ -195,7 +198,7 @@ fn japans_numbers_pass_the_treads_and_warn_on_guidance_and_width() {
     assert_eq!(landings.len(), 2, "{landings:#?}");
     assert!(landings.iter().all(|l| l.length_m > s.width_m), "{landings:#?}");
     let e = run(o, Profile::wheelchair(), RuleSet::Ada2010, "entrance", "top");
-    assert_eq!(e.findings.iter().filter(|f| f.rule.starts_with("ibc2018/1011.2")).count(), 0);
+    assert_eq!(e.findings.iter().filter(|f| f.rule == rule_ids::ibc2018::STAIR_WIDTH).count(), 0);
     assert_eq!(e.findings.iter().filter(|f| f.rule.contains("landing")).count(), 0);
 }
 
@@ -220,7 +223,9 @@ fn building_mode_judges_every_stair_and_ramp_of_the_model() {
     for s in o.model.stairs() {
         let name = format!("stair {}", s.id);
         assert!(
-            t.audit.iter().any(|f| f.rule == "stair/risers" && f.element.as_deref() == Some(&name)),
+            t.audit
+                .iter()
+                .any(|f| f.rule == rule_ids::stair::RISERS && f.element.as_deref() == Some(&name)),
             "{name}: {:#?}",
             t.audit
         );
@@ -228,7 +233,9 @@ fn building_mode_judges_every_stair_and_ramp_of_the_model() {
     for r in o.model.ramps() {
         let name = format!("ramp {}", r.id);
         assert!(
-            t.audit.iter().any(|f| f.rule == "ramp/figures" && f.element.as_deref() == Some(&name)),
+            t.audit
+                .iter()
+                .any(|f| f.rule == rule_ids::ramp::FIGURES && f.element.as_deref() == Some(&name)),
             "{name}: {:#?}",
             t.audit
         );
@@ -237,14 +244,14 @@ fn building_mode_judges_every_stair_and_ramp_of_the_model() {
     let treads: Vec<_> = t
         .audit
         .iter()
-        .filter(|f| f.rule == "ada2010/504.2 tread depth" && f.is_violation())
+        .filter(|f| f.rule == rule_ids::ada2010::TREAD_DEPTH && f.is_violation())
         .collect();
     assert!(treads.len() == 1 && (treads[0].measured - o.truth.stair.going).abs() <= 0.01);
     // The steep 1:8 ramp's slope, judged though no trip goes up it.
     assert!(t
         .audit
         .iter()
-        .any(|f| f.rule == "ada2010/405.2 ramp running slope" && f.is_violation()));
+        .any(|f| f.rule == rule_ids::ada2010::RAMP_RUNNING_SLOPE && f.is_violation()));
     assert_eq!(t.audit_violations, t.audit.iter().filter(|f| f.is_violation()).count());
     let row = t.row("corridor_g → room_s1", "adult").expect("row");
     assert!(row.reachable, "{row:#?}");
@@ -261,10 +268,10 @@ fn a_wheelchair_refused_by_the_steep_ramp_still_gets_the_ramp_judged() {
     let e = run(o, Profile::wheelchair(), RuleSet::Ada2010, "corridor_g", "platform");
     assert!(!e.reachable);
     let blocking = e.first_violation().expect("a blocking finding");
-    assert_eq!(blocking.rule, "route/reachable");
+    assert_eq!(blocking.rule, rule_ids::route::REACHABLE);
     let reason = e.reason.as_deref().unwrap_or_default();
     assert!(reason.contains("ramp 0, whose run 0"), "{reason}");
-    let v: Vec<_> = of(&e, "ada2010/405.2 ramp running slope", Severity::Violation).collect();
+    let v: Vec<_> = of(&e, rule_ids::ada2010::RAMP_RUNNING_SLOPE, Severity::Violation).collect();
     assert_eq!(v.len(), 1, "{:#?}", e.findings);
     assert!(
         (v[0].measured - ramp.slope_deg).abs() <= 0.5,

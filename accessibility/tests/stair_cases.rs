@@ -9,6 +9,7 @@
 //! winder stairs of risers 0.15–0.23 m, goings 0.20–0.30 m and widths 0.7–1.1 m walks each
 //! up and down and checks its riser and tread findings against the truth.
 
+use accessibility::rule_ids;
 use accessibility::{Evaluation, Evaluator, Profile, RuleSet, Severity};
 use glam::DVec3;
 use pointenv::synth::{ScanOptions, StairShape, StairSpec, SyntheticBuilding, Turn, Walls};
@@ -109,7 +110,7 @@ fn assert_rule_findings(what: &str, riser: f64, goings: &[f64], e: &Evaluation) 
     let short: Vec<f64> = goings.iter().copied().filter(|&g| g < 11.0 * 0.0254).collect();
     let high: Vec<f64> = [riser].into_iter().filter(|&r| r > 7.0 * 0.0254).collect();
     for (rule, breaking) in
-        [("ada2010/504.2 riser height", high), ("ada2010/504.2 tread depth", short)]
+        [(rule_ids::ada2010::RISER_HEIGHT, high), (rule_ids::ada2010::TREAD_DEPTH, short)]
     {
         let found = values(rule);
         assert_eq!(!found.is_empty(), !breaking.is_empty(), "{what}: {rule} violations {found:?}");

@@ -7,6 +7,7 @@ use glam::DVec3;
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{Finding, Severity};
+use crate::rule_ids;
 
 /// A body segment as a capsule: the segment between two points, thickened by a radius.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -172,7 +173,7 @@ impl Criterion for BodyClearance {
             return;
         };
         let f = Finding::info(
-            "body/clearance",
+            rule_ids::body::CLEARANCE,
             "digital human segments as capsules (radii from ANSUR II means, scaled by \
              stature) against obstacle points, every 10th frame",
             clear,

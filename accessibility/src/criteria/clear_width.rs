@@ -5,6 +5,7 @@ use glam::{DVec2, DVec3};
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, Bound, Finding};
+use crate::rule_ids;
 use crate::uncertainty::COVERAGE_K;
 
 /// Nodes across the route within this distance (m) of a route node count for its passage.
@@ -182,7 +183,7 @@ impl Criterion for ClearWidth {
         let widths = passage_widths(ctx);
         let Some(&(at, w)) = widths.iter().min_by(|a, b| a.1.total_cmp(&b.1)) else { return };
         out.push(Finding::info(
-            "route/min clear width",
+            rule_ids::route::MIN_CLEAR_WIDTH,
             "route graph clearance cylinders across the route (2 × the widest free radius)",
             w,
             "m",
@@ -229,7 +230,7 @@ impl Criterion for ClearWidth {
         let need = ctx.profile.width_m();
         if ctx.profile.footprint_m.is_some() && w < need {
             let mut f = Finding::info(
-                "profile/width",
+                rule_ids::profile::WIDTH,
                 "the profile's footprint width",
                 w,
                 "m",

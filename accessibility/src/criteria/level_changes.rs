@@ -11,6 +11,7 @@ use super::stairs::route_flights;
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{Bound, Finding, Severity};
+use crate::rule_ids;
 use crate::uncertainty::{needed_uncertainty, verdict, Verdict, COVERAGE_K};
 
 /// A sample of the route for [`surface_changes`]: a place on the walk surface and the
@@ -344,7 +345,7 @@ impl LevelChanges {
                     return;
                 }
                 Finding::info(
-                    "route/level change",
+                    rule_ids::route::LEVEL_CHANGE,
                     "surface fits either side of the edge",
                     h,
                     "m",
@@ -464,7 +465,7 @@ impl Criterion for LevelChanges {
                 f
             } else {
                 Finding::info(
-                    "route/level change resolution",
+                    rule_ids::route::LEVEL_CHANGE_RESOLUTION,
                     "largest expanded uncertainty of the step fits along the route",
                     r,
                     "m",
@@ -487,7 +488,7 @@ impl Criterion for LevelChanges {
                 }
                 ChangeKind::Relief => out.push(
                     Finding::info(
-                        "route/relief",
+                        rule_ids::route::RELIEF,
                         "column heights above the fitted floor, on part of the width",
                         c.height_m,
                         "m",

@@ -10,6 +10,7 @@ use crate::rules::{ada2010, tolerance, Limit, Limits};
 use crate::uncertainty::{combine, COVERAGE_K};
 
 use super::slope_fit::SlopeFit;
+use crate::rule_ids;
 
 /// One sloped run as the criteria judge it, each measure with its standard uncertainty.
 #[derive(Debug, Clone, PartialEq)]
@@ -129,7 +130,7 @@ fn judge_model_ramp(ctx: &Context, ramp: &Ramp, out: &mut Vec<Finding>) {
         .map_or(DVec3::ZERO, |r| r.centroid);
     out.push(
         Finding::info(
-            "ramp/figures",
+            rule_ids::ramp::FIGURES,
             "the environment model's ramp (pointenv)",
             ramp.slope_deg(),
             "deg",
@@ -319,7 +320,7 @@ impl Criterion for Ramps {
         for (run, rise) in route_runs(ctx) {
             out.push(
                 Finding::info(
-                    "ramp/figures",
+                    rule_ids::ramp::FIGURES,
                     "route graph nodes on a sloped walk-surface region (plane fit)",
                     run.slope_deg,
                     "deg",

@@ -7,6 +7,7 @@ use super::refusal::blockers;
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{Finding, Severity};
+use crate::rule_ids;
 
 /// Reached or not: a route found (the route graph) and, for a walking profile, the walk
 /// arriving (the digital human). When not, where it stopped and why.
@@ -179,7 +180,7 @@ impl Criterion for Reachability {
     }
 
     fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
-        let rule = "route/reachable";
+        let rule = rule_ids::route::REACHABLE;
         if let Some(reason) = ctx.route_error {
             // Located at what refuses the profile on its refused way, when that is a stair,
             // step or slope; else at the start.
@@ -211,7 +212,7 @@ impl Criterion for Reachability {
                 };
                 let (at, why) = (stop.at.unwrap_or(plan.route.goal), stop.message);
                 let mut f = Finding::info(
-                    "walk/reached",
+                    rule_ids::walk::REACHED,
                     "digital human walk (gait, SPEC B1–B5)",
                     0.0,
                     "bool",

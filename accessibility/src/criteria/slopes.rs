@@ -9,6 +9,7 @@ use crate::rules::{ada2010, tolerance};
 use crate::uncertainty::{combine, COVERAGE_K};
 
 use super::slope_fit::SlopeFit;
+use crate::rule_ids;
 
 /// Running and cross slopes of the walking surfaces the route crosses, judged region by
 /// region from each region's fitted plane (a whole-region fit: node-level gradients carry
@@ -102,7 +103,7 @@ impl Criterion for Slopes {
         }
         if let Some((s, at)) = steepest {
             out.push(Finding::info(
-                "route/running slope",
+                rule_ids::route::RUNNING_SLOPE,
                 "walk-surface region planes along the route (ramps excluded)",
                 slope_deg(s),
                 "deg",

@@ -8,6 +8,7 @@ use super::Criterion;
 use crate::context::Context;
 use crate::finding::{judge, Bound, Finding, Severity};
 use crate::place::PlaceUncertainty;
+use crate::rule_ids;
 use crate::rules::Limit;
 use crate::uncertainty::{combine, COVERAGE_K};
 
@@ -301,7 +302,7 @@ pub fn judge_flight(ctx: &Context, f: &Flight, out: &mut Vec<Finding>) {
     let (glo, ghi) = range(&f.goings);
     out.push(
         Finding::info(
-            "stair/risers",
+            rule_ids::stair::RISERS,
             if f.stair.is_some() {
                 "the environment model's stair (pointenv)"
             } else {

@@ -6,6 +6,7 @@ use glam::DVec3;
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::{Finding, Severity};
+use crate::rule_ids;
 
 /// The swing phase window searched (step phase φ, SPEC B5): after toe-off and before the
 /// heel comes down at φ = 1; minimum toe clearance falls in mid-swing (Winter 1992, "Foot
@@ -62,7 +63,7 @@ impl Criterion for ToeClearance {
         nosing_clearance(ctx, out);
         let Some((clear, at, step)) = min_toe_clearance(ctx) else { return };
         let mut f = Finding::info(
-            "walk/toe clearance",
+            rule_ids::walk::TOE_CLEARANCE,
             "swing toe tip above the walk surface in mid-swing (φ 0.4–0.9); healthy adults' \
              minimum toe clearance is about 1.3 cm (Winter 1992)",
             clear,
@@ -98,7 +99,7 @@ fn nosing_clearance(ctx: &Context, out: &mut Vec<Finding>) {
     let Some((k, step)) = worst else { return };
     let clear = step.toe_clearance_m;
     let mut f = Finding::info(
-        "walk/toe clearance over nosings",
+        rule_ids::walk::TOE_CLEARANCE_OVER_NOSINGS,
         "gait: swing toe tip and ball above the surface under them over each nosing passed; \
          people keep about 3–5 cm on stairs (Hamel et al. 2005)",
         clear,

@@ -5,6 +5,7 @@ use glam::DVec3;
 use super::Criterion;
 use crate::context::Context;
 use crate::finding::Finding;
+use crate::rule_ids;
 
 /// Turns larger than this many degrees a step are counted (the 30°).
 pub const TURN_COUNT_DEG: f64 = 30.0;
@@ -24,7 +25,7 @@ impl Criterion for WalkFigures {
         let src = "digital human walk (gait, SPEC B1–B5)";
         let end = walk.footprints.last().map_or(ctx.from, |f| f.position);
         out.push(Finding::info(
-            "walk/steps",
+            rule_ids::walk::STEPS,
             src,
             walk.steps.len() as f64,
             "count",
@@ -32,7 +33,7 @@ impl Criterion for WalkFigures {
             format!("{} steps", walk.steps.len()),
         ));
         out.push(Finding::info(
-            "walk/path length",
+            rule_ids::walk::PATH_LENGTH,
             "horizontal pelvis path, sampled at heel strikes",
             walk.path_length_m,
             "m",
@@ -40,7 +41,7 @@ impl Criterion for WalkFigures {
             format!("{:.2} m walked", walk.path_length_m),
         ));
         out.push(Finding::info(
-            "walk/walking time",
+            rule_ids::walk::WALKING_TIME,
             src,
             walk.walk_time_s,
             "s",
@@ -55,7 +56,7 @@ impl Criterion for WalkFigures {
         let over = walk.steps.iter().filter(|s| s.turn.abs().to_degrees() > TURN_COUNT_DEG).count();
         let at = if largest > 0.0 { at } else { end };
         out.push(Finding::info(
-            "walk/largest turn",
+            rule_ids::walk::LARGEST_TURN,
             "θ_turn per step (SPEC B2), clamped to the profile's θ_turn^max",
             largest,
             "deg",
@@ -63,7 +64,7 @@ impl Criterion for WalkFigures {
             format!("largest turn {largest:.1}° a step"),
         ));
         out.push(Finding::info(
-            "walk/turns over 30 deg",
+            rule_ids::walk::TURNS_OVER_30_DEG,
             "θ_turn per step (SPEC B2)",
             over as f64,
             "count",
