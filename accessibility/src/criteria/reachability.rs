@@ -27,8 +27,7 @@ pub struct StopDescription {
 }
 
 /// Describes a walk's stop reason: where, on which stair riser, tread, landing or ramp run,
-/// and why. Read through serde so that stop reasons gait adds later are described without
-/// a change here.
+/// and why.
 pub fn describe_stop(stop: &gait::StopReason, model: &dyn Environment) -> StopDescription {
     if let gait::StopReason::StepTooHigh { step, riser_m, at, limit_m } = *stop {
         let element = element_at(model, at);
@@ -47,13 +46,9 @@ pub fn describe_stop(stop: &gait::StopReason, model: &dyn Environment) -> StopDe
     if let gait::StopReason::NoFoothold { step, probe, .. } = *stop {
         return no_foothold(model, step, probe);
     }
-    let value = serde_json::to_value(stop).unwrap_or_default();
-    let kind = value.get("kind").and_then(|k| k.as_str()).unwrap_or("stopped").replace('_', " ");
-    let position = value.get("position").and_then(|p| p.as_array()).and_then(|a| {
-        let xs: Vec<f64> = a.iter().filter_map(|v| v.as_f64()).collect();
-        (xs.len() == 3).then(|| DVec3::new(xs[0], xs[1], xs[2]))
-    });
-    let step = value.get("step").and_then(|s| s.as_u64());
+    let kind = stop.code().replace('_', " ");
+    let position = stop.position();
+    let step = stop.step();
     let element = position.and_then(|p| element_at(model, p));
     let at =
         position.map(|p| format!(" at ({:.2}, {:.2}, {:.2})", p.x, p.y, p.z)).unwrap_or_default();

@@ -2,6 +2,7 @@
 //! serde summary.
 
 use std::collections::BTreeMap;
+use std::fmt;
 
 use dhm::{Motion, Pose, Side};
 use glam::DVec3;
@@ -133,6 +134,79 @@ pub enum StopReason {
         /// The pelvis position, m.
         position: DVec3,
     },
+}
+
+impl StopReason {
+    /// Index of the step that could not be taken; `None` for [`StopReason::StepLimit`].
+    pub fn step(&self) -> Option<usize> {
+        match *self {
+            StopReason::NoFoothold { step, .. }
+            | StopReason::Unreachable { step, .. }
+            | StopReason::StepTooHigh { step, .. } => Some(step),
+            StopReason::StepLimit { .. } => None,
+        }
+    }
+
+    /// The pelvis position where the walk stopped, m; `None` for
+    /// [`StopReason::StepTooHigh`], which records the riser's edge instead.
+    pub fn position(&self) -> Option<DVec3> {
+        match *self {
+            StopReason::NoFoothold { position, .. }
+            | StopReason::Unreachable { position, .. }
+            | StopReason::StepLimit { position, .. } => Some(position),
+            StopReason::StepTooHigh { .. } => None,
+        }
+    }
+
+    /// Where the walk stopped, m: the riser's edge for [`StopReason::StepTooHigh`], the
+    /// pelvis otherwise.
+    pub fn at(&self) -> DVec3 {
+        match *self {
+            StopReason::StepTooHigh { at, .. } => at,
+            StopReason::NoFoothold { position, .. }
+            | StopReason::Unreachable { position, .. }
+            | StopReason::StepLimit { position, .. } => position,
+        }
+    }
+
+    /// The kind, as serialized (`kind`): `no_foothold`, `unreachable`, `step_too_high` or
+    /// `step_limit`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            StopReason::NoFoothold { .. } => "no_foothold",
+            StopReason::Unreachable { .. } => "unreachable",
+            StopReason::StepTooHigh { .. } => "step_too_high",
+            StopReason::StepLimit { .. } => "step_limit",
+        }
+    }
+}
+
+impl fmt::Display for StopReason {
+    /// One line for people, e.g. `a riser of 190 mm is above the 180 mm limit before step
+    /// 4 (edge at (2.00, 0.50, 0.19))`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = self.at();
+        let at = format!("({:.2}, {:.2}, {:.2})", p.x, p.y, p.z);
+        match *self {
+            StopReason::NoFoothold { step, .. } => {
+                write!(f, "no foothold to land on for step {step} (pelvis at {at})")
+            }
+            StopReason::Unreachable { step, error, .. } => write!(
+                f,
+                "the heel cannot reach a foothold for step {step}, {:.0} mm short (pelvis at {at})",
+                error * 1000.0
+            ),
+            StopReason::StepTooHigh { step, riser_m, limit_m, .. } => write!(
+                f,
+                "a riser of {:.0} mm is above the {:.0} mm limit before step {step} (edge at {at})",
+                riser_m.abs() * 1000.0,
+                limit_m * 1000.0
+            ),
+            StopReason::StepLimit { steps, .. } => {
+                write!(f, "the step limit was reached after {steps} steps (pelvis at {at})")
+            }
+        }
+    }
 }
 
 /// What a step call produced.
@@ -283,6 +357,31 @@ impl Walk {
             stair_steps: self.steps.iter().filter(|s| s.stair.is_some()).count(),
             min_toe_clearance_m: self.min_toe_clearance_stair(),
             min_toe_clearance_level_m: self.min_toe_clearance_level(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stop_reason_tells_its_step_place_and_kind() {
+        let at = DVec3::new(2.0, 0.5, 0.19);
+        let high = StopReason::StepTooHigh { step: 4, riser_m: 0.19, at, limit_m: 0.18 };
+        assert_eq!(
+            (high.step(), high.position(), high.at(), high.code()),
+            (Some(4), None, at, "step_too_high")
+        );
+        assert_eq!(
+            high.to_string(),
+            "a riser of 190 mm is above the 180 mm limit before step 4 (edge at (2.00, 0.50, 0.19))"
+        );
+        let limit = StopReason::StepLimit { steps: 30, position: at };
+        assert_eq!((limit.step(), limit.position(), limit.code()), (None, Some(at), "step_limit"));
+        for stop in [high, limit] {
+            let json = serde_json::to_value(stop).unwrap();
+            assert_eq!(json["kind"], stop.code());
         }
     }
 }
