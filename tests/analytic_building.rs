@@ -55,7 +55,11 @@ fn a_tools_own_building_is_routed_and_walked_through_the_public_traits() {
             walk.max_turn_rad
         );
         for s in walk.steps.iter().take(3) {
-            assert!(s.turn.abs() < 20f64.to_radians(), "from {start}: first steps turn {}", s.turn);
+            assert!(
+                s.turn_rad.abs() < 20f64.to_radians(),
+                "from {start}: first steps turn {}",
+                s.turn_rad
+            );
         }
         // About the straight way's length (the steps and the start's offset across add a
         // little).

@@ -50,7 +50,7 @@ fn bench(c: &mut Criterion) {
         let state = steady(&walker, surface, &opts);
         let ahead = state.pose.root_position + DVec3::new(3.0, 0.0, 0.0);
         let left = {
-            let a = state.heading + 30f64.to_radians();
+            let a = state.heading_rad + 30f64.to_radians();
             state.pose.root_position + 3.0 * DVec3::new(a.cos(), a.sin(), 0.0)
         };
         let mut g = c.benchmark_group(format!("step/{name}"));

@@ -45,7 +45,7 @@ proptest! {
         let (w, st) = setup();
         let o = WalkOptions::default();
         let floor = GridFloor::open(0.0);
-        let a = st.heading + turn_deg.to_radians();
+        let a = st.heading_rad + turn_deg.to_radians();
         let far = st.pose.root_position + 5.0 * DVec3::new(a.cos(), a.sin(), 0.0);
         let search = w.foothold(&floor, &MostPoints::default(), st, far, scale, &o).unwrap();
         let hit = search.hit.unwrap();

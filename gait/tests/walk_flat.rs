@@ -61,7 +61,7 @@ fn straight_walk_reaches_the_goal() {
     // sides alternate, starting with the right swing
     for (k, s) in walk.steps.iter().enumerate() {
         assert_eq!(s.side, if k % 2 == 0 { Side::Right } else { Side::Left });
-        assert!(s.turn.abs() < 5f64.to_radians(), "step {k} turns {}", s.turn.to_degrees());
+        assert!(s.turn_rad.abs() < 5f64.to_radians(), "step {k} turns {}", s.turn_rad.to_degrees());
     }
     // the feet keep their sides of the line
     for f in &walk.footprints {
@@ -224,7 +224,7 @@ proptest! {
         let walk = walker().walk(&floor, &path, &opts).unwrap();
         prop_assert!(!walk.steps.is_empty());
         for s in &walk.steps {
-            prop_assert!(s.turn.abs() <= opts.max_turn_rad + 1e-12, "turn {} > {max_deg}", s.turn.to_degrees());
+            prop_assert!(s.turn_rad.abs() <= opts.max_turn_rad + 1e-12, "turn {} > {max_deg}", s.turn_rad.to_degrees());
         }
         prop_assert!(walk.max_turn_rad <= opts.max_turn_rad + 1e-12);
     }

@@ -23,7 +23,7 @@ fn assert_heels_on(ramp: &ProfileSurface, walk: &Walk, what: &str) {
 /// The strides of the steps of `walk` whose heel strikes at x between `from` and `to`.
 fn strides_between(walk: &Walk, from: f64, to: f64) -> Vec<f64> {
     let on = |s: &&gait::StepRecord| s.heel_strike.x > from && s.heel_strike.x < to;
-    walk.steps.iter().filter(on).map(|s| s.stride).collect()
+    walk.steps.iter().filter(on).map(|s| s.stride_m).collect()
 }
 
 #[test]
@@ -50,7 +50,7 @@ fn steps_shorten_on_a_steep_ramp() {
     let walk = walker().walk(&ramp, &path, &WalkOptions::default()).unwrap();
     assert!(walk.reached, "{:?}", walk.stop);
     let on_ramp = strides_between(&walk, 0.5, x - 0.5);
-    let level = walk.steps[1].stride;
+    let level = walk.steps[1].stride_m;
     assert!(!on_ramp.is_empty() && on_ramp.iter().all(|w| *w < level), "{on_ramp:?} vs {level}");
 }
 
@@ -84,7 +84,7 @@ fn a_step_to_walker_strides_up_and_down_ramps_without_joining_its_feet() {
             // strides, not feet joined: on average more than half the level stride
             let on_ramp = strides_between(&walk, 0.3, x - 0.3);
             let mean = on_ramp.iter().sum::<f64>() / on_ramp.len().max(1) as f64;
-            assert!(mean > 0.5 * walk.steps[1].stride, "1:{run} {stature}: {on_ramp:?}");
+            assert!(mean > 0.5 * walk.steps[1].stride_m, "1:{run} {stature}: {on_ramp:?}");
         }
     }
 }

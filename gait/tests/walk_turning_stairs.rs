@@ -33,7 +33,7 @@ fn check_steps(s: &PlanSurface, walker: &Walker, walk: &Walk, options: &WalkOpti
     let sk = walker.body().skeleton();
     for (k, st) in walk.steps.iter().enumerate() {
         let what = format!("{what} step {k}");
-        assert!(st.turn.abs() <= options.max_turn_rad + 1e-9, "{what}: turn {}", st.turn);
+        assert!(st.turn_rad.abs() <= options.max_turn_rad + 1e-9, "{what}: turn {}", st.turn_rad);
         let pose = walk.motion.poses[100 * (k + 1)];
         let mut w = WorldTransforms::default();
         sk.forward_kinematics(&pose, &mut w);

@@ -51,9 +51,10 @@ impl Criterion for WalkFigures {
         let (largest, at) = walk
             .steps
             .iter()
-            .map(|s| (s.turn.abs().to_degrees(), s.heel_strike))
+            .map(|s| (s.turn_rad.abs().to_degrees(), s.heel_strike))
             .fold((0.0, DVec3::ZERO), |b, t| if t.0 > b.0 { t } else { b });
-        let over = walk.steps.iter().filter(|s| s.turn.abs().to_degrees() > TURN_COUNT_DEG).count();
+        let over =
+            walk.steps.iter().filter(|s| s.turn_rad.abs().to_degrees() > TURN_COUNT_DEG).count();
         let at = if largest > 0.0 { at } else { end };
         out.push(Finding::info(
             rule_ids::walk::LARGEST_TURN,

@@ -204,12 +204,12 @@ impl Walker {
         Ok(WalkState {
             pose,
             swing: first_swing,
-            heading,
+            heading_rad: heading,
             stance_heel,
             steps: 0,
-            stance_slope,
-            swing_slope: stance_slope,
-            last_rise: 0.0,
+            stance_slope_rad: stance_slope,
+            swing_slope_rad: stance_slope,
+            last_rise_m: 0.0,
         })
     }
 }

@@ -42,22 +42,22 @@ pub struct WalkState {
     /// The leg that swings next.
     pub swing: Side,
     /// The walking direction v′, radians left of +X.
-    pub heading: f64,
+    pub heading_rad: f64,
     /// Where the stance heel (of the next step) touches the ground.
     pub stance_heel: DVec3,
     /// Steps taken so far.
     pub steps: usize,
     /// Pitch of the ground under the stance foot along the heading, radians (uphill
     /// positive; 0 on the level and on grades under [`LEVEL_GRADE`](crate::stairs::LEVEL_GRADE)).
-    pub stance_slope: f64,
+    pub stance_slope_rad: f64,
     /// Pitch of the ground under the swing foot where it stands (the last step's stance
-    /// foot), radians, as `stance_slope`.
+    /// foot), radians, as `stance_slope_rad`.
     #[serde(default)]
-    pub swing_slope: f64,
+    pub swing_slope_rad: f64,
     /// Height the last step put the stance heel above the one before, m (a riser climbed,
     /// negative descended; 0 on the level and at the start).
     #[serde(default)]
-    pub last_rise: f64,
+    pub last_rise_m: f64,
 }
 
 /// One step taken.
@@ -77,9 +77,9 @@ pub struct Step {
     /// [`MostPoints`](crate::MostPoints)).
     pub bridged: bool,
     /// θ_turn, radians, left positive.
-    pub turn: f64,
+    pub turn_rad: f64,
     /// The step length w used, m.
-    pub stride: f64,
+    pub stride_m: f64,
     /// Time per stage, s.
     pub timings: StageTimings,
     /// The step went up or down a riser.
@@ -87,9 +87,9 @@ pub struct Step {
     /// The swing toe tip's smallest height above the ground under it over the swing
     /// (φ ≥ 0.25, after toe-off, to the frame before heel strike), m: over the nosings on a
     /// stair step, over the floor otherwise.
-    pub toe_clearance: f64,
+    pub toe_clearance_m: f64,
     /// Pitch of the ground at the landing along the heading, radians (0: level).
-    pub landing_slope: f64,
+    pub landing_slope_rad: f64,
 }
 
 /// Why a walk ended without reaching its goal.
@@ -239,14 +239,14 @@ pub struct StepRecord {
     /// The foothold was on a bridged blind spot of the scan.
     pub bridged: bool,
     /// θ_turn, radians.
-    pub turn: f64,
+    pub turn_rad: f64,
     /// Step length w used, m.
-    pub stride: f64,
+    pub stride_m: f64,
     /// Time per stage, s.
     pub timings: StageTimings,
     /// The step went up or down a riser.
     pub stair: Option<StairStep>,
-    /// The swing toe's smallest clearance over the ground (see [`Step::toe_clearance`]), m.
+    /// The swing toe's smallest clearance over the ground (see [`Step::toe_clearance_m`]), m.
     pub toe_clearance_m: f64,
 }
 

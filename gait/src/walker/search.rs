@@ -119,7 +119,7 @@ impl Walker {
         }
         let sk = self.body.skeleton();
         let x_hs = leg_points_of(sk, &state.pose, state.swing).heel;
-        let heading = state.heading + turn;
+        let heading = state.heading_rad + turn;
         let v = DVec2::new(heading.cos(), heading.sin());
         let stance_z = state.stance_heel.z;
         let d = self.gait.landing(state.swing);
@@ -235,7 +235,7 @@ impl Walker {
             // slopes: shorter steps on steep grades (see `slope_step_scale`)
             let g = level_or(terrain::grade(surface, at(fwd).extend(stance_z), v))
                 .abs()
-                .max(state.stance_slope.tan().abs());
+                .max(state.stance_slope_rad.tan().abs());
             let k = slope_step_scale(g);
             if k < 1.0 {
                 search.probe.point = at(fwd * k).extend(stance_z);
@@ -251,8 +251,8 @@ impl Walker {
             // the height between the feet.)
             let rise = h.target.z - swing_toe.z;
             let level = search.landing_grade.abs() <= LEVEL_GRADE
-                && state.stance_slope.tan().abs() <= LEVEL_GRADE
-                && state.swing_slope.tan().abs() <= LEVEL_GRADE;
+                && state.stance_slope_rad.tan().abs() <= LEVEL_GRADE
+                && state.swing_slope_rad.tan().abs() <= LEVEL_GRADE;
             if level && rise.abs() > STAIR_RISE && (h.target.z - stance_z).abs() < STAIR_RISE {
                 search.stair = Some(StairStep { rise, tread_depth: None, join: false });
             }
@@ -272,7 +272,7 @@ impl Walker {
     ) -> FootholdSearch {
         let sk = self.body.skeleton();
         let x_hs = leg_points_of(sk, &state.pose, state.swing).heel;
-        let heading = state.heading + turn;
+        let heading = state.heading_rad + turn;
         let v = DVec2::from_angle(heading);
         let beside = state.stance_heel.truncate() + self.gait.landing(state.swing).y * v.perp();
         let probe = FootholdProbe {
@@ -345,7 +345,7 @@ impl Walker {
         state: &WalkState,
         options: &WalkOptions,
     ) -> Ahead {
-        let dir = DVec2::from_angle(state.heading);
+        let dir = DVec2::from_angle(state.heading_rad);
         let foot = flat_foot_length(self.body.skeleton(), state.swing);
         let origin = state.stance_heel + (0.5 * foot * dir).extend(0.0);
         let reach = self.gait.landing(state.swing).x * REACH_SLACK;
@@ -366,9 +366,12 @@ impl Walker {
             SteerFrom::Pelvis => state.pose.root_position,
         };
         let to_target = (reach_target - origin).truncate();
-        let desired =
-            if to_target.length() > 1e-9 { to_target.y.atan2(to_target.x) } else { state.heading };
-        wrap(desired - state.heading)
+        let desired = if to_target.length() > 1e-9 {
+            to_target.y.atan2(to_target.x)
+        } else {
+            state.heading_rad
+        };
+        wrap(desired - state.heading_rad)
     }
 }
 
@@ -378,7 +381,7 @@ impl Walker {
 pub(super) fn riser_between_feet(state: &WalkState, swing_toe: DVec3) -> f64 {
     let run = (state.stance_heel - swing_toe).truncate().length();
     let dz = (state.stance_heel.z - swing_toe.z).abs();
-    let grade = state.stance_slope.tan().abs().max(state.swing_slope.tan().abs());
+    let grade = state.stance_slope_rad.tan().abs().max(state.swing_slope_rad.tan().abs());
     (dz - grade * run).max(0.0)
 }
 

@@ -96,7 +96,7 @@ impl Walker {
         let stance = swing.opposite();
         let heel = state.stance_heel;
         let yaw = leg_points_of(sk, &state.pose, stance).yaw();
-        let slope = state.stance_slope;
+        let slope = state.stance_slope_rad;
         let toe = toe_contact_on_slope(sk, stance, heel, yaw, slope);
         let contact = StanceContact { slope, ..StanceContact::new(heel, toe) };
         let target = search.hit.map_or(search.probe.point, |h| h.target);
@@ -337,7 +337,7 @@ impl Walker {
         // Never straight back down the riser just climbed (or up the one just descended): a
         // turn that finds the tread behind is no way on. (A heel strike a few centimetres
         // off its tread's height, a forefoot landing, is no riser climbed.)
-        let (dz, last) = (hit.target.z - state.stance_heel.z, state.last_rise);
+        let (dz, last) = (hit.target.z - state.stance_heel.z, state.last_rise_m);
         if dz * last < 0.0 && dz.abs() > STAIR_RISE && last.abs() > 0.5 * dz.abs() {
             return Ok(Attempt::NoHit(probe));
         }
@@ -424,12 +424,12 @@ impl Walker {
             heel_target: hit.target,
             region: hit.region,
             bridged: hit.bridged,
-            turn: search.turn,
-            stride: search.stride,
+            turn_rad: search.turn,
+            stride_m: search.stride,
             timings: *timings,
             stair: search.stair,
-            toe_clearance,
-            landing_slope: search.landing_grade.atan(),
+            toe_clearance_m: toe_clearance,
+            landing_slope_rad: search.landing_grade.atan(),
         })))
     }
 
@@ -477,7 +477,7 @@ impl Walker {
                 swing: sw,
                 start: &state.pose,
                 target,
-                heading: state.heading,
+                heading: state.heading_rad,
                 turn: search.turn,
                 contact,
                 target_floor,
@@ -515,12 +515,12 @@ impl Walker {
         WalkState {
             pose,
             swing: state.swing.opposite(),
-            heading: state.heading + step.turn,
+            heading_rad: state.heading_rad + step.turn_rad,
             stance_heel: step.heel_strike,
             steps: state.steps + 1,
-            stance_slope: step.landing_slope,
-            swing_slope: state.stance_slope,
-            last_rise: step.heel_strike.z - state.stance_heel.z,
+            stance_slope_rad: step.landing_slope_rad,
+            swing_slope_rad: state.stance_slope_rad,
+            last_rise_m: step.heel_strike.z - state.stance_heel.z,
         }
     }
 }

@@ -115,7 +115,7 @@ impl Walker {
                 StepOutcome::Stepped(step) => {
                     let next = self.advance(&state, &step);
                     path_length_m += (next.pose.root_position - pelvis).truncate().length();
-                    max_turn_rad = max_turn_rad.max(step.turn.abs());
+                    max_turn_rad = max_turn_rad.max(step.turn_rad.abs());
                     timings.add(&step.timings);
                     footprints.push(Footprint { position: step.heel_strike, side: step.side });
                     steps.push(StepRecord {
@@ -123,11 +123,11 @@ impl Walker {
                         heel_strike: step.heel_strike,
                         heel_target: step.heel_target,
                         bridged: step.bridged,
-                        turn: step.turn,
-                        stride: step.stride,
+                        turn_rad: step.turn_rad,
+                        stride_m: step.stride_m,
                         timings: step.timings,
                         stair: step.stair,
-                        toe_clearance_m: step.toe_clearance,
+                        toe_clearance_m: step.toe_clearance_m,
                     });
                     motion.poses.extend_from_slice(&step.frames);
                     state = next;
