@@ -12,16 +12,16 @@ pub struct FootholdProbe {
     /// The probe point p_f; its z is the height of the surface the body stands on.
     pub point: DVec3,
     /// Radius of the search cylinder C_F, m.
-    pub radius: f64,
+    pub radius_m: f64,
     /// Half the cylinder's height: it reaches this far above and below `point.z`, m (the
     /// profile's maximum step height).
-    pub half_height: f64,
+    pub half_height_m: f64,
 }
 
 impl FootholdProbe {
     /// The search cylinder C_F.
     pub fn cylinder(&self) -> Cylinder {
-        Cylinder::around(self.point, self.radius, self.half_height)
+        Cylinder::around(self.point, self.radius_m, self.half_height_m)
     }
 }
 
@@ -108,7 +108,7 @@ impl Foothold for MostPoints {
                 // surface height there (the model's fit), where it has one, is the better
                 // estimate of where the heel will stand.
                 let mut target = b.centroid;
-                if let Some(s) = surface.support(target.truncate(), target.z, probe.half_height) {
+                if let Some(s) = surface.support(target.truncate(), target.z, probe.half_height_m) {
                     if s.region == b.region && s.z.is_finite() {
                         target.z = s.z;
                     }
@@ -125,7 +125,7 @@ impl Foothold for MostPoints {
             return None;
         }
         let p = probe.point;
-        let s = surface.support(p.truncate(), p.z, probe.half_height)?;
+        let s = surface.support(p.truncate(), p.z, probe.half_height_m)?;
         (s.bridged && s.z.is_finite()).then_some(FootholdHit {
             target: DVec3::new(p.x, p.y, s.z),
             region: s.region,

@@ -43,20 +43,20 @@ const ON_MIN: usize = 5;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sole {
     /// Heel point to toe tip, m.
-    pub length: f64,
+    pub length_m: f64,
     /// Half the foot's breadth, m.
-    pub half_width: f64,
+    pub half_width_m: f64,
 }
 
 /// How a foot meets a surface: which way the step goes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Footing {
     /// Height of the surface the foot aims for, m.
-    pub target_z: f64,
+    pub target_z_m: f64,
     /// The step's riser, m: positive up, negative down, 0 on the level.
-    pub rise: f64,
+    pub rise_m: f64,
     /// The profile's largest step, m: a lower surface farther down is an edge.
-    pub max_step: f64,
+    pub max_step_m: f64,
     /// Grade of the target surface along the foot (rise over run; 0 on the level): the
     /// sole follows a ramp.
     pub grade: f64,
@@ -99,29 +99,29 @@ pub fn sole_count(
 ) -> SoleCount {
     let mut count = SoleCount::default();
     for along in [0.0, 0.3, 0.55, 0.8, 1.0] {
-        let z = footing.target_z + footing.grade * along * sole.length;
+        let z = footing.target_z_m + footing.grade * along * sole.length_m;
         for across in [-0.8, 0.0, 0.8] {
             // the toe tip is narrower than the forefoot: its outer rows are left out
             if along > 0.9 && across != 0.0 {
                 continue;
             }
-            let xy = heel + along * sole.length * dir + across * sole.half_width * dir.perp();
+            let xy = heel + along * sole.length_m * dir + across * sole.half_width_m * dir.perp();
             // (a tread's scanned nosing is ragged: its notches are the edge, not holes)
             let on = surface.support(xy, z, ON_SURFACE_M).is_some()
-                || (footing.rise == 0.0 && in_small_hole(surface, xy, z));
+                || (footing.rise_m == 0.0 && in_small_hole(surface, xy, z));
             if on {
                 count.on += 1;
                 continue;
             }
-            let reach = footing.max_step.max(footing.rise.abs()) + ON_SURFACE_M;
+            let reach = footing.max_step_m.max(footing.rise_m.abs()) + ON_SURFACE_M;
             match surface.support_below(xy.extend(z + reach), 0.0) {
                 Some(s) if s.z > z => count.inside += 1,
                 Some(s) => {
                     let drop = z - s.z;
-                    let riser = footing.rise.abs() + ON_SURFACE_M;
+                    let riser = footing.rise_m.abs() + ON_SURFACE_M;
                     let may = footing.overhang
-                        && ((footing.rise > 0.0 && along <= HEEL_ZONE)
-                            || (footing.rise < 0.0 && along >= TOE_ZONE));
+                        && ((footing.rise_m > 0.0 && along <= HEEL_ZONE)
+                            || (footing.rise_m < 0.0 && along >= TOE_ZONE));
                     if may && drop <= riser {
                         count.overhang += 1;
                     } else {
@@ -212,10 +212,10 @@ pub fn fitting_heel(
         if !sole_count(surface, xy, dir, sole, footing).fits() {
             return None;
         }
-        let mid = xy + 0.5 * sole.length * dir;
+        let mid = xy + 0.5 * sole.length_m * dir;
         let s = surface
-            .support(xy, footing.target_z, ON_SURFACE_M)
-            .or_else(|| surface.support(mid, footing.target_z, ON_SURFACE_M))?;
+            .support(xy, footing.target_z_m, ON_SURFACE_M)
+            .or_else(|| surface.support(mid, footing.target_z_m, ON_SURFACE_M))?;
         Some(xy.extend(s.z))
     })
 }
@@ -225,13 +225,13 @@ mod tests {
     use super::*;
     use crate::testing::ProfileSurface;
 
-    const SOLE: Sole = Sole { length: 0.26, half_width: 0.048 };
+    const SOLE: Sole = Sole { length_m: 0.26, half_width_m: 0.048 };
 
     #[test]
     fn a_foot_on_the_floor_fits_and_one_across_a_riser_does_not() {
         let stair = ProfileSurface::stair(0.17, 0.28, 4);
         let level =
-            Footing { target_z: 0.0, rise: 0.0, max_step: 0.27, grade: 0.0, overhang: true };
+            Footing { target_z_m: 0.0, rise_m: 0.0, max_step_m: 0.27, grade: 0.0, overhang: true };
         let c = sole_count(&stair, DVec2::new(-1.0, 0.0), DVec2::X, SOLE, &level);
         assert!(c.fits(), "{c:?}");
         // toes into the first riser at x = 0
@@ -239,19 +239,30 @@ mod tests {
         assert!(c.inside > 0 && !c.fits(), "{c:?}");
         // and B2's nudge moves it back
         let h = fitting_heel(&stair, DVec3::new(-0.25, 0.0, 0.0), DVec2::X, SOLE, &level);
-        assert!(h.is_some_and(|h| h.x + SOLE.length < 0.0), "{h:?}");
+        assert!(h.is_some_and(|h| h.x + SOLE.length_m < 0.0), "{h:?}");
     }
 
     #[test]
     fn heels_overhang_up_a_short_going_and_toes_down_it() {
         // goings of 0.2 m under a 0.26 m foot
         let stair = ProfileSurface::stair(0.17, 0.2, 4);
-        let up = Footing { target_z: 0.17, rise: 0.17, max_step: 0.27, grade: 0.0, overhang: true };
+        let up = Footing {
+            target_z_m: 0.17,
+            rise_m: 0.17,
+            max_step_m: 0.27,
+            grade: 0.0,
+            overhang: true,
+        };
         // forefoot on tread 1 (x 0–0.2), heel over the floor
         let c = sole_count(&stair, DVec2::new(-0.07, 0.0), DVec2::X, SOLE, &up);
         assert!(c.fits() && c.overhang > 0, "{c:?}");
-        let down =
-            Footing { target_z: 0.17, rise: -0.17, max_step: 0.27, grade: 0.0, overhang: true };
+        let down = Footing {
+            target_z_m: 0.17,
+            rise_m: -0.17,
+            max_step_m: 0.27,
+            grade: 0.0,
+            overhang: true,
+        };
         // heel on tread 1, toes over the floor below, walking -X
         let c = sole_count(&stair, DVec2::new(0.17, 0.0), -DVec2::X, SOLE, &down);
         assert!(c.fits() && c.overhang > 0, "{c:?}");
@@ -264,7 +275,8 @@ mod tests {
     fn a_sole_follows_a_ramp() {
         let ramp = ProfileSurface::ramp(1.0 / 8.0, 0.5);
         let z = 0.125; // heel at x = 1
-        let flat = Footing { target_z: z, rise: 0.0, max_step: 0.27, grade: 0.0, overhang: true };
+        let flat =
+            Footing { target_z_m: z, rise_m: 0.0, max_step_m: 0.27, grade: 0.0, overhang: true };
         let along = Footing { grade: 1.0 / 8.0, ..flat };
         assert!(!sole_count(&ramp, DVec2::new(1.0, 0.0), DVec2::X, SOLE, &flat).fits());
         assert!(sole_count(&ramp, DVec2::new(1.0, 0.0), DVec2::X, SOLE, &along).fits());
@@ -313,7 +325,7 @@ mod tests {
     #[test]
     fn a_sole_bridges_a_scans_small_holes_but_not_an_edge() {
         let level =
-            Footing { target_z: 0.0, rise: 0.0, max_step: 0.27, grade: 0.0, overhang: true };
+            Footing { target_z_m: 0.0, rise_m: 0.0, max_step_m: 0.27, grade: 0.0, overhang: true };
         // holes up to 10 cm across: a foot over them stands
         for hole in [0.03, 0.06, 0.1] {
             let floor = HoledFloor { hole, end: 10.0 };
@@ -353,11 +365,11 @@ mod tests {
             crate::testing::Turn::Left,
         );
         let level =
-            Footing { target_z: 0.3, rise: 0.0, max_step: 0.27, grade: 0.0, overhang: true };
+            Footing { target_z_m: 0.3, rise_m: 0.0, max_step_m: 0.27, grade: 0.0, overhang: true };
         let c = sole_count(&floor, DVec2::new(1.0, 1.48), DVec2::X, SOLE, &level);
         assert!(c.off > 0 && !c.fits(), "{c:?}");
         let h = fitting_heel(&floor, DVec3::new(1.0, 1.49, 0.3), DVec2::X, SOLE, &level);
         // the outer rows (0.8 of the half breadth) on the floor
-        assert!(h.is_some_and(|h| h.y + 0.8 * SOLE.half_width <= 1.5), "{h:?}");
+        assert!(h.is_some_and(|h| h.y + 0.8 * SOLE.half_width_m <= 1.5), "{h:?}");
     }
 }

@@ -104,8 +104,8 @@ pub struct TargetPosture {
     /// F_t.
     pub pose: Pose,
     /// Distance from the swing heel of F_t to x_ht, m.
-    pub error: f64,
-    /// `error` < d_h.
+    pub error_m: f64,
+    /// `error_m` < d_h.
     pub converged: bool,
     /// CCD sweeps used (all solves).
     pub iterations: u32,
@@ -196,7 +196,7 @@ pub(crate) fn target_posture(
         }
     }
     let (pose, error) = best;
-    Ok(TargetPosture { pose, error, converged: error < ik.tolerance, iterations })
+    Ok(TargetPosture { pose, error_m: error, converged: error < ik.tolerance, iterations })
 }
 
 /// Stance-knee changes B3 tries, in order, when the swing leg alone misses, degrees: both

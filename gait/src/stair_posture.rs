@@ -146,7 +146,7 @@ fn legs_at(
         level_foot(skeleton, &mut pose, swing, LANDING_PITCH);
     }
     let error = leg_points_of(skeleton, &pose, swing).heel.distance(target);
-    Some(TargetPosture { pose, error, converged: error < tolerance, iterations: 0 })
+    Some(TargetPosture { pose, error_m: error, converged: error < tolerance, iterations: 0 })
 }
 
 /// Sets the `side` ankle's dorsiflexion (within its limits) so that the foot's pitch is

@@ -77,7 +77,7 @@ pub fn toe_clear_of(heel: f64, next_up: Option<f64>, foot: f64) -> f64 {
 /// step (its foot `foot` long landing `level_fwd` ahead).
 pub fn riser_in_reach(profile: &HeightProfile, level_fwd: f64, foot: f64) -> Option<usize> {
     let first = profile.risers.first()?;
-    (first.distance < level_fwd + foot + HEEL_MARGIN).then_some(0)
+    (first.distance_m < level_fwd + foot + HEEL_MARGIN).then_some(0)
 }
 
 /// Samples of the ground under the swing foot along its ankle's path from `a0` to `a1`
@@ -209,16 +209,16 @@ pub fn flight_ahead(
     let Some(mid) = first(0.0) else { return Ahead::Level };
     let tread = crate::terrain::scan(
         surface,
-        (origin.truncate() + (mid.distance + 0.02) * dir).extend(mid.to),
+        (origin.truncate() + (mid.distance_m + 0.02) * dir).extend(mid.to_z_m),
         dir,
         LANDING_MIN_DEPTH,
         max_step,
     );
     // a landing beyond: free turns (no riser within a landing's depth)
-    let Some(next) = tread.risers.iter().find(|r| r.distance > 0.1) else {
+    let Some(next) = tread.risers.iter().find(|r| r.distance_m > 0.1) else {
         return Ahead::Landing;
     };
-    if next.distance >= LANDING_MIN_DEPTH {
+    if next.distance_m >= LANDING_MIN_DEPTH {
         return Ahead::Landing;
     }
     // the riser's edge on each line, fitted by least squares: distance = a + b·lateral
@@ -228,7 +228,7 @@ pub fn flight_ahead(
         let Some(r) = r.filter(|r| (r.rise() - mid.rise()).abs() < RISER_MIN) else {
             return Ahead::Flight(None);
         };
-        pts.push((l, r.distance));
+        pts.push((l, r.distance_m));
     }
     let n = pts.len() as f64;
     let (ml, md) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));

@@ -22,22 +22,22 @@ pub const SCAN_STEP: f64 = 0.04;
 /// Edge refinement: bisections of a 4 cm interval down to ≈ 1 mm.
 const EDGE_BISECTIONS: usize = 5;
 
-/// A riser found ahead: its edge at `distance` along the direction, from height `below`
-/// to `above` (`above` < `below` going down).
+/// A riser found ahead: its edge at `distance_m` along the direction, from height `from_z_m`
+/// to `to_z_m` (lower going down).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Riser {
     /// Horizontal distance from the scan's origin to the edge, m.
-    pub distance: f64,
+    pub distance_m: f64,
     /// Support height before the edge, m.
-    pub from: f64,
+    pub from_z_m: f64,
     /// Support height after the edge, m.
-    pub to: f64,
+    pub to_z_m: f64,
 }
 
 impl Riser {
     /// Signed riser height: positive up, m.
     pub fn rise(&self) -> f64 {
-        self.to - self.from
+        self.to_z_m - self.from_z_m
     }
 }
 
@@ -48,7 +48,7 @@ pub struct HeightProfile {
     /// Risers ahead, nearest first.
     pub risers: Vec<Riser>,
     /// Distance at which no support was found any more, m.
-    pub end: Option<f64>,
+    pub end_m: Option<f64>,
 }
 
 impl HeightProfile {
@@ -60,8 +60,8 @@ impl HeightProfile {
         while i + 1 < self.risers.len() {
             let (a, b) = (self.risers[i], self.risers[i + 1]);
             let opposite = a.rise() * b.rise() < 0.0;
-            let back = (b.to - a.from).abs() < RISER_MIN;
-            if opposite && back && b.distance - a.distance < width {
+            let back = (b.to_z_m - a.from_z_m).abs() < RISER_MIN;
+            if opposite && back && b.distance_m - a.distance_m < width {
                 self.risers.drain(i..i + 2);
                 i = i.saturating_sub(1);
             } else {
@@ -73,9 +73,9 @@ impl HeightProfile {
     /// The profile seen from `by` m further back along its direction.
     pub fn shift(&mut self, by: f64) {
         for r in &mut self.risers {
-            r.distance += by;
+            r.distance_m += by;
         }
-        if let Some(e) = self.end.as_mut() {
+        if let Some(e) = self.end_m.as_mut() {
             *e += by;
         }
     }
@@ -129,7 +129,7 @@ pub fn first_higher(
 /// Scans the support along `dir` (unit, horizontal) from `origin` (on the surface) to
 /// `length` m: each sample takes the surface nearest the previous sample's height within
 /// `max_dz`, so the scan climbs (or descends) a stair one riser at a time. Risers higher than
-/// `max_dz` end the scan (reported as `end`) unless the next support lies within `2·max_dz`,
+/// `max_dz` end the scan (reported as `end_m`) unless the next support lies within `2·max_dz`,
 /// in which case they are reported as risers too (so a too-high riser can be named).
 pub fn scan(
     surface: &dyn WalkSurface,
@@ -148,12 +148,12 @@ pub fn scan(
         let xy = o + d * dir;
         let s = surface.support(xy, z, max_dz).or_else(|| surface.support(xy, z, 2.0 * max_dz));
         let Some(s) = s else {
-            out.end = Some(d);
+            out.end_m = Some(d);
             break;
         };
         if (s.z - z).abs() > RISER_MIN {
             let edge = refine_edge(surface, o, dir, prev_d, d, z, max_dz);
-            out.risers.push(Riser { distance: edge, from: z, to: s.z });
+            out.risers.push(Riser { distance_m: edge, from_z_m: z, to_z_m: s.z });
         }
         z = s.z;
         prev_d = d;

@@ -53,8 +53,8 @@ proptest! {
         let target = hit.target + forward * f + lateral * l + DVec3::new(0.0, 0.0, dz);
         let moved = FootholdSearch { hit: Some(FootholdHit { target, ..hit }), ..search };
         let posture = w.target_posture(st, &moved, &o).unwrap();
-        prop_assert!(posture.converged, "turn {turn_deg:.1}°, scale {scale:.2}, offset ({forward:.3}, {lateral:.3}, {dz:.3}): error {:.4}", posture.error);
-        prop_assert!(posture.error < 0.005);
+        prop_assert!(posture.converged, "turn {turn_deg:.1}°, scale {scale:.2}, offset ({forward:.3}, {lateral:.3}, {dz:.3}): error {:.4}", posture.error_m);
+        prop_assert!(posture.error_m < 0.005);
         prop_assert!(posture.pose.angles.iter().all(|a| a.is_finite()));
         let sk = w.body().skeleton();
         let mut wt = dhm::WorldTransforms::default();

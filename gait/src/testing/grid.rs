@@ -6,14 +6,14 @@ use pointenv::{Cylinder, RegionHit, Support, SurfaceSample, WalkSurface};
 
 use super::lattice_span;
 
-/// A level floor at `z` sampled every `spacing` metres inside `bounds`, minus `holes`
+/// A level floor at `z_m` sampled every `spacing_m` metres inside `bounds`, minus `holes`
 /// (axis-aligned rectangles, min and max corners).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GridFloor {
     /// Height, m.
-    pub z: f64,
+    pub z_m: f64,
     /// Lattice spacing, m (2 cm: the scans' voxel size).
-    pub spacing: f64,
+    pub spacing_m: f64,
     /// Min and max corners of the sampled area, m.
     pub bounds: (DVec2, DVec2),
     /// Rectangles without points (min and max corners, open), m.
@@ -24,8 +24,8 @@ impl GridFloor {
     /// A floor at `z` without holes, 20 km across (endless for a walk), on a 2 cm lattice.
     pub fn open(z: f64) -> GridFloor {
         GridFloor {
-            z,
-            spacing: 0.02,
+            z_m: z,
+            spacing_m: 0.02,
             bounds: (DVec2::splat(-1e4), DVec2::splat(1e4)),
             holes: Vec::new(),
         }
@@ -44,10 +44,10 @@ impl GridFloor {
 
 impl WalkSurface for GridFloor {
     fn regions_in_cylinder(&self, c: &Cylinder) -> Vec<RegionHit> {
-        if !(c.z_min <= self.z && c.z_max >= self.z && c.centre.is_finite()) {
+        if !(c.z_min <= self.z_m && c.z_max >= self.z_m && c.centre.is_finite()) {
             return vec![];
         }
-        let s = self.spacing;
+        let s = self.spacing_m;
         let mut n = 0usize;
         let mut sum = DVec2::ZERO;
         for i in lattice_span(c.centre.x, c.radius, s) {
@@ -62,20 +62,20 @@ impl WalkSurface for GridFloor {
         if n == 0 {
             return vec![];
         }
-        vec![RegionHit { region: 0, count: n, centroid: (sum / n as f64).extend(self.z) }]
+        vec![RegionHit { region: 0, count: n, centroid: (sum / n as f64).extend(self.z_m) }]
     }
 
     fn support(&self, xy: DVec2, near_z: f64, max_dz: f64) -> Option<Support> {
-        ((self.z - near_z).abs() <= max_dz && self.has_point(xy)).then_some(Support {
-            z: self.z,
+        ((self.z_m - near_z).abs() <= max_dz && self.has_point(xy)).then_some(Support {
+            z: self.z_m,
             region: 0,
             bridged: false,
         })
     }
 
     fn support_below(&self, p: DVec3, tolerance: f64) -> Option<Support> {
-        (self.z <= p.z + tolerance && self.has_point(p.truncate())).then_some(Support {
-            z: self.z,
+        (self.z_m <= p.z + tolerance && self.has_point(p.truncate())).then_some(Support {
+            z: self.z_m,
             region: 0,
             bridged: false,
         })

@@ -44,16 +44,16 @@ impl Piece {
     }
 }
 
-/// A walk surface whose height depends on x only (pieces in order along +X), `half_width`
-/// either side of y = 0, sampled on a lattice of `spacing` metres.
+/// A walk surface whose height depends on x only (pieces in order along +X), `half_width_m`
+/// either side of y = 0, sampled on a lattice of `spacing_m` metres.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProfileSurface {
     /// The pieces, sorted along +X, touching.
     pub pieces: Vec<Piece>,
     /// Half the width in y, m.
-    pub half_width: f64,
+    pub half_width_m: f64,
     /// Lattice spacing of the sample points, m (2 cm: the scans' voxel size).
-    pub spacing: f64,
+    pub spacing_m: f64,
 }
 
 /// Floor before the first riser and landing after the last, m: room for a few steps.
@@ -97,7 +97,7 @@ impl ProfileSurface {
 
     /// The surface of `pieces`, 3 m wide, on a 2 cm lattice.
     pub fn from_pieces(pieces: Vec<Piece>) -> ProfileSurface {
-        ProfileSurface { pieces, half_width: 1.5, spacing: 0.02 }
+        ProfileSurface { pieces, half_width_m: 1.5, spacing_m: 0.02 }
     }
 
     /// The piece under `x`, if any.
@@ -128,7 +128,7 @@ impl ProfileSurface {
     }
 
     fn inside(&self, xy: DVec2) -> bool {
-        xy.y.abs() <= self.half_width
+        xy.y.abs() <= self.half_width_m
     }
 }
 
@@ -160,7 +160,7 @@ impl WalkSurface for ProfileSurface {
         if !(c.centre.is_finite() && c.radius.is_finite()) {
             return vec![];
         }
-        let s = self.spacing;
+        let s = self.spacing_m;
         let mut acc: Vec<(usize, DVec3)> = vec![(0, DVec3::ZERO); self.pieces.len()];
         for i in lattice_span(c.centre.x, c.radius, s) {
             let x = i as f64 * s;

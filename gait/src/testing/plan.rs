@@ -1,7 +1,7 @@
 //! Exact analytic stairs in plan: level treads as convex polygons, for straight, L-shaped
 //! (quarter landing), U-shaped (half landing) and winder stairs of any riser, going and
 //! width, turning left or right, in any direction. Every side is open: outside the
-//! polygons lies the ground (z = 0, [`PlanSurface::ground`]), seen as a scan sees the floor
+//! polygons lies the ground (z = 0, [`PlanSurface::ground_z_m`]), seen as a scan sees the floor
 //! beside a stair but offered to no foothold, so a foot beside a tread is over a drop.
 //!
 //! ```
@@ -28,7 +28,7 @@ pub struct Tread {
     /// Corners, counter-clockwise, m.
     pub polygon: Vec<DVec2>,
     /// Height, m.
-    pub z: f64,
+    pub z_m: f64,
 }
 
 impl Tread {
@@ -77,18 +77,18 @@ pub struct PlanSurface {
     /// last.
     pub treads: Vec<Tread>,
     /// Lattice spacing, m.
-    pub spacing: f64,
+    pub spacing_m: f64,
     /// The walking line's corners on the inner edge, each with the direction that moves it
     /// 1 m in from every inner edge it touches (length √2 at a corner): the bottom, each
     /// turn's inner corner, the top.
     inner_line: Vec<(DVec2, DVec2)>,
     /// Clear width of the flights, m.
-    pub width: f64,
+    pub width_m: f64,
     /// Riser height, m.
-    pub riser: f64,
+    pub riser_m: f64,
     /// The ground under every open side, m (`None`: nothing below the treads): what a
     /// scan sees beside a stair, so that a foot beside a tread is over a drop.
-    pub ground: Option<f64>,
+    pub ground_z_m: Option<f64>,
 }
 
 /// A frame in plan: origin and unit direction (along the flight); `left` is its perp.
@@ -106,7 +106,7 @@ impl Frame {
     fn rect(&self, a0: f64, a1: f64, l0: f64, l1: f64, z: f64) -> Tread {
         Tread {
             polygon: vec![self.at(a0, l0), self.at(a1, l0), self.at(a1, l1), self.at(a0, l1)],
-            z,
+            z_m: z,
         }
     }
 }
@@ -150,11 +150,11 @@ impl PlanSurface {
                 line.push((top, f1.u.perp() * -side));
                 return PlanSurface {
                     treads,
-                    spacing: 0.02,
+                    spacing_m: 0.02,
                     inner_line: line,
-                    width,
-                    riser,
-                    ground: Some(0.0),
+                    width_m: width,
+                    riser_m: riser,
+                    ground_z_m: Some(0.0),
                 };
             }
             StairShape::L | StairShape::Winder => {
@@ -189,7 +189,7 @@ impl PlanSurface {
                         if side < 0.0 {
                             poly.reverse();
                         }
-                        treads.push(Tread { polygon: poly, z: z + i as f64 * riser });
+                        treads.push(Tread { polygon: poly, z_m: z + i as f64 * riser });
                     }
                     line.push((corner, f1.u - side * f1.u.perp()));
                     (f2, z + 3.0 * riser)
@@ -224,7 +224,14 @@ impl PlanSurface {
         // the same way, so its inner edge is on the same side of f2 as well.
         let top = f2.at(end2 + 1.5, side * hw);
         line.push((top, f2.u.perp() * -side));
-        PlanSurface { treads, spacing: 0.02, inner_line: line, width, riser, ground: Some(0.0) }
+        PlanSurface {
+            treads,
+            spacing_m: 0.02,
+            inner_line: line,
+            width_m: width,
+            riser_m: riser,
+            ground_z_m: Some(0.0),
+        }
     }
 
     /// The walking line `offset` m in from the inner edge (the centre line for
@@ -247,7 +254,7 @@ impl PlanSurface {
             .iter()
             .enumerate()
             .filter(|(_, t)| t.contains(xy))
-            .min_by(|a, b| (a.1.z - z).abs().total_cmp(&(b.1.z - z).abs()))
+            .min_by(|a, b| (a.1.z_m - z).abs().total_cmp(&(b.1.z_m - z).abs()))
     }
 }
 
@@ -266,7 +273,7 @@ impl WalkSurface for PlanSurface {
         if !(c.centre.is_finite() && c.radius.is_finite()) {
             return vec![];
         }
-        let s = self.spacing;
+        let s = self.spacing_m;
         let mut acc: Vec<(usize, DVec3)> = vec![(0, DVec3::ZERO); self.treads.len()];
         for i in lattice_span(c.centre.x, c.radius, s) {
             for j in lattice_span(c.centre.y, c.radius, s) {
@@ -275,9 +282,9 @@ impl WalkSurface for PlanSurface {
                     continue;
                 }
                 for (k, t) in self.treads.iter().enumerate() {
-                    if t.z >= c.z_min && t.z <= c.z_max && t.contains(p) {
+                    if t.z_m >= c.z_min && t.z_m <= c.z_max && t.contains(p) {
                         acc[k].0 += 1;
-                        acc[k].1 += p.extend(t.z);
+                        acc[k].1 += p.extend(t.z_m);
                     }
                 }
             }
@@ -287,8 +294,8 @@ impl WalkSurface for PlanSurface {
 
     fn support(&self, xy: DVec2, near_z: f64, max_dz: f64) -> Option<Support> {
         // the ground lies where no tread is (a tread hides the ground under it)
-        let tread = self.tread_at(xy, near_z).map(|(k, t)| (k, t.z));
-        let (k, z) = tread.or_else(|| self.ground.map(|z| (self.treads.len(), z)))?;
+        let tread = self.tread_at(xy, near_z).map(|(k, t)| (k, t.z_m));
+        let (k, z) = tread.or_else(|| self.ground_z_m.map(|z| (self.treads.len(), z)))?;
         ((z - near_z).abs() <= max_dz).then_some(Support {
             z,
             region: k as RegionId,
@@ -301,11 +308,11 @@ impl WalkSurface for PlanSurface {
             .treads
             .iter()
             .enumerate()
-            .filter(|(_, t)| t.z <= p.z + tolerance && t.contains(p.truncate()))
-            .max_by(|a, b| a.1.z.total_cmp(&b.1.z))
-            .map(|(k, t)| Support { z: t.z, region: k as RegionId, bridged: false });
+            .filter(|(_, t)| t.z_m <= p.z + tolerance && t.contains(p.truncate()))
+            .max_by(|a, b| a.1.z_m.total_cmp(&b.1.z_m))
+            .map(|(k, t)| Support { z: t.z_m, region: k as RegionId, bridged: false });
         let open = !self.treads.iter().any(|t| t.contains(p.truncate()));
-        let ground = self.ground.filter(|&z| open && z <= p.z + tolerance).map(|z| Support {
+        let ground = self.ground_z_m.filter(|&z| open && z <= p.z + tolerance).map(|z| Support {
             z,
             region: self.treads.len() as RegionId,
             bridged: false,
@@ -314,14 +321,17 @@ impl WalkSurface for PlanSurface {
     }
 
     fn region_count(&self) -> usize {
-        self.treads.len() + usize::from(self.ground.is_some())
+        self.treads.len() + usize::from(self.ground_z_m.is_some())
     }
 
     fn surface_samples(&self, _spacing: f64) -> Vec<SurfaceSample> {
         self.treads
             .iter()
             .enumerate()
-            .map(|(k, t)| SurfaceSample { position: t.centre().extend(t.z), region: k as RegionId })
+            .map(|(k, t)| SurfaceSample {
+                position: t.centre().extend(t.z_m),
+                region: k as RegionId,
+            })
             .collect()
     }
 }
@@ -340,7 +350,7 @@ mod tests {
             for turn in [Turn::Left, Turn::Right] {
                 let s = PlanSurface::stair(shape, 0.18, 0.25, [5, 4], 0.9, turn);
                 for w in s.treads.windows(2) {
-                    let dz = w[1].z - w[0].z;
+                    let dz = w[1].z_m - w[0].z_m;
                     assert!(dz.abs() < 1e-9 || (dz - 0.18).abs() < 1e-9, "{shape:?} {dz}");
                 }
                 let line = s.walking_line(0.4);
@@ -359,7 +369,7 @@ mod tests {
                     StairShape::Winder => 11,
                     _ => 9,
                 };
-                let top = s.treads.last().unwrap().z;
+                let top = s.treads.last().unwrap().z_m;
                 assert!((top - risers as f64 * 0.18).abs() < 1e-9, "{shape:?} top {top}");
             }
         }

@@ -140,8 +140,8 @@ impl Walker {
             stride: self.gait.stride() * scale,
             probe: FootholdProbe {
                 point: at(fwd).extend(stance_z),
-                radius: options.foothold_radius_m,
-                half_height: options.max_step_height_m,
+                radius_m: options.foothold_radius_m,
+                half_height_m: options.max_step_height_m,
             },
             hit: None,
             stair: None,
@@ -195,27 +195,28 @@ impl Walker {
             if r.rise().abs() > options.max_step_height_m {
                 search.blocked = Some(BlockedRiser {
                     riser_m: r.rise(),
-                    at: at(r.distance).extend(r.from.max(r.to)),
+                    at: at(r.distance_m).extend(r.from_z_m.max(r.to_z_m)),
                 });
                 return Ok(search);
             }
             // The next riser: edges closer than a tread can be are a ragged scanned nosing.
-            let next = profile.risers.iter().skip(1).find(|n| n.distance - r.distance >= MIN_TREAD);
-            let depth = next.map(|n| n.distance - r.distance);
+            let next =
+                profile.risers.iter().skip(1).find(|n| n.distance_m - r.distance_m >= MIN_TREAD);
+            let depth = next.map(|n| n.distance_m - r.distance_m);
             let next_up = next.filter(|n| n.rise() > 0.0).map(|n| {
-                let from = (line + r.distance * v).extend(n.from);
+                let from = (line + r.distance_m * v).extend(n.from_z_m);
                 // the highest surface within the riser plus the step threshold above the tread
-                let (reach, depth) = (n.rise() + RISER_MIN, n.distance - r.distance);
-                r.distance + terrain::first_higher(surface, from, v, 0.0, depth, reach)
+                let (reach, depth) = (n.rise() + RISER_MIN, n.distance_m - r.distance_m);
+                r.distance_m + terrain::first_higher(surface, from, v, 0.0, depth, reach)
             });
-            let onto = toe_clear_of(heel_on_tread(r.distance, depth, foot, fwd), next_up, foot);
-            let before = r.distance - foot - HEEL_MARGIN;
+            let onto = toe_clear_of(heel_on_tread(r.distance_m, depth, foot, fwd), next_up, foot);
+            let before = r.distance_m - foot - HEEL_MARGIN;
             let onto_ok = onto <= d.x * REACH_SLACK;
             let approach = before >= MIN_APPROACH_STEP
                 && (!onto_ok || (before - fwd).abs() < (onto - fwd).abs());
             if !approach {
                 search.stride = (at(onto) - x_hs.truncate()).length();
-                let (z, rise) = (r.to, r.rise());
+                let (z, rise) = (r.to_z_m, r.rise());
                 let t = self.tread_foothold(
                     surface,
                     foothold,
@@ -277,8 +278,8 @@ impl Walker {
         let beside = state.stance_heel.truncate() + self.gait.landing(state.swing).y * v.perp();
         let probe = FootholdProbe {
             point: beside.extend(state.stance_heel.z),
-            radius: self.gait.stride().min(0.1),
-            half_height: RISER_MIN,
+            radius_m: self.gait.stride().min(0.1),
+            half_height_m: RISER_MIN,
         };
         FootholdSearch {
             turn,
@@ -316,8 +317,8 @@ impl Walker {
         let mid = heel + 0.5 * foot * v;
         search.probe = FootholdProbe {
             point: mid.extend(tread_z),
-            radius: search.probe.radius.min(0.45 * 2.0 * half_depth),
-            half_height: (0.45 * rise.abs()).clamp(0.015, search.probe.half_height),
+            radius_m: search.probe.radius_m.min(0.45 * 2.0 * half_depth),
+            half_height_m: (0.45 * rise.abs()).clamp(0.015, search.probe.half_height_m),
         };
         search.stair = Some(StairStep { rise, tread_depth: depth, join });
         // A heel overhanging the nosing behind (a going shorter than the foot, going up:

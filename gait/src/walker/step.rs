@@ -155,7 +155,7 @@ impl Walker {
     fn sole(&self, side: Side) -> Sole {
         let sk = self.body.skeleton();
         let breadth = FOOT_BREADTH_PER_STATURE * self.body.dimensions().stature;
-        Sole { length: flat_foot_length(sk, side), half_width: 0.5 * breadth }
+        Sole { length_m: flat_foot_length(sk, side), half_width_m: 0.5 * breadth }
     }
 
     /// One step (B2–B5) toward `reach_target` (B1 is the caller's: see
@@ -345,9 +345,9 @@ impl Walker {
         let sole = self.sole(state.swing);
         let rise = search.stair.map_or(0.0, |s| s.rise);
         let footing = Footing {
-            target_z: hit.target.z,
-            rise,
-            max_step: options.max_step_height_m,
+            target_z_m: hit.target.z,
+            rise_m: rise,
+            max_step_m: options.max_step_height_m,
             grade: search.landing_grade,
             overhang: overhang || rise < 0.0,
         };
@@ -403,7 +403,7 @@ impl Walker {
         }
         timings.b3 += t.elapsed().as_secs_f64();
         if !posture.converged {
-            return Ok(Attempt::Unreachable(probe, hit.target, posture.error));
+            return Ok(Attempt::Unreachable(probe, hit.target, posture.error_m));
         }
         let (frames, toe_clearance) = self.swing(
             surface,
