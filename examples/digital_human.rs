@@ -39,7 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let d = body.dimensions();
         println!(
             "{name}: stature {:.2} m, mass {:.1} kg, thigh {:.3} m, shank {:.3} m, hip width {:.3} m",
-            d.stature, d.mass, d.thigh_length, d.shank_length, d.hip_width
+            d.stature_m, d.mass_kg, d.thigh_length_m, d.shank_length_m, d.hip_width_m
         );
         foot_placement(body)?;
         let motion = walk(body, 6)?;
@@ -48,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!(
             "  walk: {} frames at {:.0} Hz ({:.2} s) written to {}",
             motion.poses.len(),
-            1.0 / motion.frame_time,
+            1.0 / motion.frame_time_s,
             motion.duration(),
             path.display()
         );
@@ -77,7 +77,7 @@ fn foot_placement(body: &Body) -> Result<(), dhm::Error> {
         println!(
             "  {label}: converged {}, error {:.2} mm, {} iterations; hip {:.1}°, knee {:.1}°, ankle {:.1}°",
             o.converged,
-            o.error * 1e3,
+            o.error_m * 1e3,
             o.iterations,
             sol.pose.angle(leg.hip_flexion).to_degrees(),
             sol.pose.angle(leg.knee_flexion).to_degrees(),
@@ -93,14 +93,14 @@ fn foot_placement(body: &Body) -> Result<(), dhm::Error> {
 fn walk(body: &Body, steps: usize) -> Result<Motion, dhm::Error> {
     let s = body.skeleton();
     let d = body.dimensions();
-    let step = 0.36 * d.stature; // ≈ 0.54 m for 1.50 m, 0.67 m for 1.85 m
+    let step = 0.36 * d.stature_m; // ≈ 0.54 m for 1.50 m, 0.67 m for 1.85 m
     let frames_per_step = 33; // 0.55 s a step at 60 Hz
     let leg = s.thigh_length(Side::Left) + s.shank_length(Side::Left);
-    let pelvis_z = d.ankle_height + (leg * leg - (step / 2.0) * (step / 2.0)).sqrt() - 0.01;
+    let pelvis_z = d.ankle_height_m + (leg * leg - (step / 2.0) * (step / 2.0)).sqrt() - 0.01;
     let solver = TwoLinkLegIk::default();
     let mut motion = Motion::with_frame_rate(60.0);
     let footprint = |k: i64, side: Side| {
-        DVec3::new(k as f64 * step, side.lateral_sign() * d.hip_width / 2.0, d.ankle_height)
+        DVec3::new(k as f64 * step, side.lateral_sign() * d.hip_width_m / 2.0, d.ankle_height_m)
     };
     for k in 0..steps as i64 {
         // Step k: the stance foot stands on footprint k; the swing foot travels from

@@ -131,7 +131,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "wrote {} ({} frames at {:.1} fps) and {}",
         bvh_path.display(),
         walk.motion.poses.len(),
-        1.0 / walk.motion.frame_time,
+        1.0 / walk.motion.frame_time_s,
         json_path.display()
     );
     println!("{}", serde_json::to_string(&summary.seconds)?);

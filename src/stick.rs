@@ -33,7 +33,7 @@ pub fn side_view(
     let side_of = |p: DVec3| DVec2::new((p.truncate() - centre.truncate()).dot(axis), p.z);
     let floor = surface.support_below(centre, 0.0).map_or(centre.z - 1.0, |s| s.z);
     let lo = DVec2::new(-HALF_WIDTH_M, floor - 0.3);
-    let hi = DVec2::new(HALF_WIDTH_M, floor + body.dimensions().stature + 0.3);
+    let hi = DVec2::new(HALF_WIDTH_M, floor + body.dimensions().stature_m + 0.3);
     let mut pic = Plan::canvas(lo, hi, PIXEL_M)?;
 
     // The surface under the line of the view, sampled every pixel.

@@ -116,7 +116,7 @@ fn every_finding_has_a_pin_and_the_walk_its_frames() {
     let acc = &json["accessors"][input];
     assert_eq!(acc["count"].as_u64(), Some(n as u64));
     let last = acc["max"][0].as_f64().expect("max");
-    let expected = (n - 1) as f64 * walk.motion.frame_time;
+    let expected = (n - 1) as f64 * walk.motion.frame_time_s;
     assert!((last - expected).abs() < 1e-3, "{last} s vs {expected} s");
     // 19 joint rotations and the pelvis translation.
     assert_eq!(anim["channels"].as_array().map(Vec::len), Some(20));

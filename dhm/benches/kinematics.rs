@@ -41,7 +41,7 @@ fn two_link(c: &mut Criterion) {
     let target = pelvis.transform_point3(world.ankle(Side::Right)) + DVec3::new(-0.06, 0.0, 0.04);
     let solver = TwoLinkLegIk::default();
     let out = solver.solve_ankle_in_pelvis(s, &mut pose, Side::Right, target);
-    assert!(out.reachable && out.error < 1e-9, "{out:?}");
+    assert!(out.reachable && out.error_m < 1e-9, "{out:?}");
     c.bench_function("two_link/ankle_in_pelvis", |b| {
         b.iter(|| {
             black_box(solver.solve_ankle_in_pelvis(s, &mut pose, Side::Right, black_box(target)))

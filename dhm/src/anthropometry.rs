@@ -103,7 +103,7 @@ pub struct SegmentRow {
     /// Sex of the row.
     pub sex: Sex,
     /// Mean segment length of the reference sample, metres.
-    pub length: f64,
+    pub length_m: f64,
     /// Segment mass / body mass.
     pub relative_mass: f64,
     /// Centre of mass / length, in the source's segment frame (X anterior, Y superior /
@@ -230,7 +230,7 @@ impl DumasTable {
                 length_to: f[3].to_string(),
                 origin: f[4].to_string(),
                 sex,
-                length,
+                length_m: length,
                 relative_mass,
                 relative_com: DVec3::new(num(8)?, num(9)?, num(10)?),
                 gyration: [gyr(11)?, gyr(12)?, gyr(13)?, gyr(14)?, gyr(15)?, gyr(16)?],
@@ -262,7 +262,7 @@ mod tests {
         let t = DumasTable::parse(DUMAS_2007_CSV).unwrap();
         assert_eq!(t.rows().len(), 26);
         let head = t.row(SegmentKind::HeadNeck, Sex::Female, false).unwrap();
-        assert_eq!(head.length, 0.253);
+        assert_eq!(head.length_m, 0.253);
         assert!(head.gyration[3].imaginary);
         assert!((head.gyration[3].signed_square() + 0.04 * 0.04).abs() < 1e-15);
         assert!(!head.gyration[5].imaginary);

@@ -53,45 +53,45 @@ pub struct BodyDimensions {
     pub sex: Sex,
     /// Standing height, sole to vertex, m. From [`BodyDimensions::from_stature`] the rest pose
     /// has exactly this height.
-    pub stature: f64,
+    pub stature_m: f64,
     /// Body mass, kg.
-    pub mass: f64,
+    pub mass_kg: f64,
     /// Hip-joint-centre midpoint (the root) to L5/S1, vertical, m.
-    pub pelvis_height: f64,
+    pub pelvis_height_m: f64,
     /// L5/S1 to T12/L1, vertical, m.
-    pub lumbar_length: f64,
+    pub lumbar_length_m: f64,
     /// T12/L1 to C7/T1, vertical, m.
-    pub thoracic_length: f64,
+    pub thoracic_length_m: f64,
     /// C7/T1 to the head joint (C1), vertical, m.
-    pub neck_length: f64,
+    pub neck_length_m: f64,
     /// Head joint to the vertex, vertical, m.
-    pub head_length: f64,
+    pub head_length_m: f64,
     /// Distance between the two glenohumeral joint centres, m.
-    pub shoulder_width: f64,
+    pub shoulder_width_m: f64,
     /// How far the glenohumeral centres lie below C7/T1, m (may be 0).
-    pub shoulder_drop: f64,
+    pub shoulder_drop_m: f64,
     /// Glenohumeral to elbow joint centre, m.
-    pub upper_arm_length: f64,
+    pub upper_arm_length_m: f64,
     /// Elbow to wrist joint centre, m.
-    pub forearm_length: f64,
+    pub forearm_length_m: f64,
     /// Wrist joint centre to the metacarpal heads, m.
-    pub hand_length: f64,
+    pub hand_length_m: f64,
     /// Distance between the two hip joint centres, m.
-    pub hip_width: f64,
+    pub hip_width_m: f64,
     /// Hip to knee joint centre, m.
-    pub thigh_length: f64,
+    pub thigh_length_m: f64,
     /// Knee to ankle joint centre, m.
-    pub shank_length: f64,
+    pub shank_length_m: f64,
     /// Ankle joint centre above the sole, m.
-    pub ankle_height: f64,
+    pub ankle_height_m: f64,
     /// Heel point behind the ankle joint centre, horizontal, m (may be 0).
-    pub heel_back: f64,
+    pub heel_back_m: f64,
     /// Toe (metatarsophalangeal) joint centre in front of the ankle joint centre, m.
-    pub toe_joint_forward: f64,
+    pub toe_joint_forward_m: f64,
     /// Toe joint centre above the sole, m (may be 0, must be below the ankle).
-    pub toe_joint_height: f64,
+    pub toe_joint_height_m: f64,
     /// Toe joint centre to the toe tip, horizontal, m.
-    pub toe_length: f64,
+    pub toe_length_m: f64,
 }
 
 fn row(segment: SegmentKind, sex: Sex, alternative: bool) -> Result<&'static SegmentRow> {
@@ -125,7 +125,7 @@ impl BodyDimensions {
     /// use dhm::{BodyDimensions, Sex};
     /// let woman = BodyDimensions::from_stature(1.50, Sex::Female)?;
     /// let man = BodyDimensions::from_stature(1.85, Sex::Male)?;
-    /// assert!(man.thigh_length > woman.thigh_length);
+    /// assert!(man.thigh_length_m > woman.thigh_length_m);
     /// assert!(BodyDimensions::from_stature(-1.0, Sex::Male).is_err());
     /// # Ok::<(), dhm::Error>(())
     /// ```
@@ -141,13 +141,13 @@ impl BodyDimensions {
     ///
     /// ```
     /// let d = dhm::BodyDimensions::from_stature_and_mass(1.85, dhm::Sex::Male, 90.0)?;
-    /// assert_eq!(d.mass, 90.0);
+    /// assert_eq!(d.mass_kg, 90.0);
     /// # Ok::<(), dhm::Error>(())
     /// ```
     pub fn from_stature_and_mass(stature: f64, sex: Sex, mass: f64) -> Result<BodyDimensions> {
         check("stature", stature, STATURE_RANGE.0, STATURE_RANGE.1, "outside 0.5–2.8 m")?;
         check("mass", mass, MASS_RANGE.0, MASS_RANGE.1, "outside 5–400 kg")?;
-        let len = |s: SegmentKind| -> Result<f64> { Ok(row(s, sex, false)?.length) };
+        let len = |s: SegmentKind| -> Result<f64> { Ok(row(s, sex, false)?.length_m) };
         let (leg, thigh, pelvis, thorax, head_neck) = (
             len(SegmentKind::Leg)?,
             len(SegmentKind::Thigh)?,
@@ -157,8 +157,8 @@ impl BodyDimensions {
         );
         let ankle_height = ANKLE_HEIGHT_RATIO * stature;
         let s = (stature - ankle_height) / (leg + thigh + pelvis + thorax + head_neck);
-        let asis = row(SegmentKind::Pelvis, sex, true)?.length * s;
-        let foot_length = row(SegmentKind::Foot, sex, true)?.length * s;
+        let asis = row(SegmentKind::Pelvis, sex, true)?.length_m * s;
+        let foot_length = row(SegmentKind::Foot, sex, true)?.length_m * s;
         let foot = len(SegmentKind::Foot)? * s;
         let toe_joint_height = TOE_JOINT_HEIGHT_SHARE * ankle_height;
         let drop = ankle_height - toe_joint_height;
@@ -166,26 +166,26 @@ impl BodyDimensions {
         let heel_back = HEEL_BACK_SHARE * foot_length;
         let d = BodyDimensions {
             sex,
-            stature,
-            mass,
-            pelvis_height: pelvis * s,
-            lumbar_length: LUMBAR_SHARE * thorax * s,
-            thoracic_length: (1.0 - LUMBAR_SHARE) * thorax * s,
-            neck_length: NECK_SHARE * head_neck * s,
-            head_length: (1.0 - NECK_SHARE) * head_neck * s,
-            shoulder_width: SHOULDER_WIDTH_RATIO * stature,
-            shoulder_drop: SHOULDER_DROP_RATIO * stature,
-            upper_arm_length: len(SegmentKind::Arm)? * s,
-            forearm_length: len(SegmentKind::Forearm)? * s,
-            hand_length: len(SegmentKind::Hand)? * s,
-            hip_width: HIP_WIDTH_PER_ASIS * asis,
-            thigh_length: thigh * s,
-            shank_length: leg * s,
-            ankle_height,
-            heel_back,
-            toe_joint_forward,
-            toe_joint_height,
-            toe_length: (foot_length - heel_back - toe_joint_forward).max(0.01 * s),
+            stature_m: stature,
+            mass_kg: mass,
+            pelvis_height_m: pelvis * s,
+            lumbar_length_m: LUMBAR_SHARE * thorax * s,
+            thoracic_length_m: (1.0 - LUMBAR_SHARE) * thorax * s,
+            neck_length_m: NECK_SHARE * head_neck * s,
+            head_length_m: (1.0 - NECK_SHARE) * head_neck * s,
+            shoulder_width_m: SHOULDER_WIDTH_RATIO * stature,
+            shoulder_drop_m: SHOULDER_DROP_RATIO * stature,
+            upper_arm_length_m: len(SegmentKind::Arm)? * s,
+            forearm_length_m: len(SegmentKind::Forearm)? * s,
+            hand_length_m: len(SegmentKind::Hand)? * s,
+            hip_width_m: HIP_WIDTH_PER_ASIS * asis,
+            thigh_length_m: thigh * s,
+            shank_length_m: leg * s,
+            ankle_height_m: ankle_height,
+            heel_back_m: heel_back,
+            toe_joint_forward_m: toe_joint_forward,
+            toe_joint_height_m: toe_joint_height,
+            toe_length_m: (foot_length - heel_back - toe_joint_forward).max(0.01 * s),
         };
         d.validate()?;
         Ok(d)
@@ -199,51 +199,51 @@ impl BodyDimensions {
     ///
     /// ```
     /// let mut d = dhm::BodyDimensions::from_stature(1.7, dhm::Sex::Female)?;
-    /// d.thigh_length = f64::NAN;
+    /// d.thigh_length_m = f64::NAN;
     /// match d.validate() {
-    ///     Err(dhm::Error::InvalidDimension { field, .. }) => assert_eq!(field, "thigh_length"),
+    ///     Err(dhm::Error::InvalidDimension { field, .. }) => assert_eq!(field, "thigh_length_m"),
     ///     other => panic!("{other:?}"),
     /// }
     /// # Ok::<(), dhm::Error>(())
     /// ```
     pub fn validate(&self) -> Result<()> {
-        check("stature", self.stature, STATURE_RANGE.0, STATURE_RANGE.1, "outside 0.5–2.8 m")?;
-        check("mass", self.mass, MASS_RANGE.0, MASS_RANGE.1, "outside 5–400 kg")?;
+        check("stature_m", self.stature_m, STATURE_RANGE.0, STATURE_RANGE.1, "outside 0.5–2.8 m")?;
+        check("mass_kg", self.mass_kg, MASS_RANGE.0, MASS_RANGE.1, "outside 5–400 kg")?;
         let pos = f64::MIN_POSITIVE;
         let max = 3.0;
         let positive = "must be finite, > 0 and < 3 m";
         let non_negative = "must be finite, >= 0 and < 3 m";
         for (field, v) in [
-            ("pelvis_height", self.pelvis_height),
-            ("lumbar_length", self.lumbar_length),
-            ("thoracic_length", self.thoracic_length),
-            ("neck_length", self.neck_length),
-            ("head_length", self.head_length),
-            ("shoulder_width", self.shoulder_width),
-            ("upper_arm_length", self.upper_arm_length),
-            ("forearm_length", self.forearm_length),
-            ("hand_length", self.hand_length),
-            ("hip_width", self.hip_width),
-            ("thigh_length", self.thigh_length),
-            ("shank_length", self.shank_length),
-            ("ankle_height", self.ankle_height),
-            ("toe_joint_forward", self.toe_joint_forward),
-            ("toe_length", self.toe_length),
+            ("pelvis_height_m", self.pelvis_height_m),
+            ("lumbar_length_m", self.lumbar_length_m),
+            ("thoracic_length_m", self.thoracic_length_m),
+            ("neck_length_m", self.neck_length_m),
+            ("head_length_m", self.head_length_m),
+            ("shoulder_width_m", self.shoulder_width_m),
+            ("upper_arm_length_m", self.upper_arm_length_m),
+            ("forearm_length_m", self.forearm_length_m),
+            ("hand_length_m", self.hand_length_m),
+            ("hip_width_m", self.hip_width_m),
+            ("thigh_length_m", self.thigh_length_m),
+            ("shank_length_m", self.shank_length_m),
+            ("ankle_height_m", self.ankle_height_m),
+            ("toe_joint_forward_m", self.toe_joint_forward_m),
+            ("toe_length_m", self.toe_length_m),
         ] {
             check(field, v, pos, max, positive)?;
         }
         for (field, v) in [
-            ("shoulder_drop", self.shoulder_drop),
-            ("heel_back", self.heel_back),
-            ("toe_joint_height", self.toe_joint_height),
+            ("shoulder_drop_m", self.shoulder_drop_m),
+            ("heel_back_m", self.heel_back_m),
+            ("toe_joint_height_m", self.toe_joint_height_m),
         ] {
             check(field, v, 0.0, max, non_negative)?;
         }
-        if self.toe_joint_height >= self.ankle_height {
+        if self.toe_joint_height_m >= self.ankle_height_m {
             return Err(Error::InvalidDimension {
-                field: "toe_joint_height",
-                value: self.toe_joint_height,
-                reason: "must be below ankle_height",
+                field: "toe_joint_height_m",
+                value: self.toe_joint_height_m,
+                reason: "must be below ankle_height_m",
             });
         }
         Ok(())
@@ -251,7 +251,7 @@ impl BodyDimensions {
 
     /// Leg length, hip joint centre to sole in the rest pose, m.
     pub fn leg_length(&self) -> f64 {
-        self.thigh_length + self.shank_length + self.ankle_height
+        self.thigh_length_m + self.shank_length_m + self.ankle_height_m
     }
 }
 
@@ -265,7 +265,7 @@ pub struct BodySegment {
     /// Joint whose world transform moves the segment.
     pub joint: Joint,
     /// Mass, kg (relative mass × body mass).
-    pub mass: f64,
+    pub mass_kg: f64,
     /// Centre of mass in the joint frame, m.
     pub center_of_mass: DVec3,
     /// Inertia tensor about the centre of mass, joint-frame axes, kg·m².
@@ -321,7 +321,7 @@ impl Body {
     ///
     /// ```
     /// let mut d = dhm::BodyDimensions::from_stature(1.6, dhm::Sex::Female)?;
-    /// d.thigh_length = 0.40;
+    /// d.thigh_length_m = 0.40;
     /// let body = dhm::Body::from_dimensions(d)?;
     /// assert_eq!(body.skeleton().bone_length(dhm::Joint::LeftKnee), 0.40);
     /// # Ok::<(), dhm::Error>(())
@@ -339,39 +339,45 @@ impl Body {
          -> Result<()> {
             let r = row(segment, d.sex, false)?;
             let m = dumas_to_local(side);
-            let mass = r.relative_mass * d.mass;
+            let mass = r.relative_mass * d.mass_kg;
             segments.push(BodySegment {
                 segment,
                 side,
                 joint,
-                mass,
+                mass_kg: mass,
                 center_of_mass: origin_in_joint + m * (r.relative_com * length),
                 inertia: m * r.inertia_tensor(mass, length) * m.transpose(),
             });
             Ok(())
         };
-        add(SegmentKind::Pelvis, None, Joint::Pelvis, d.pelvis_height, DVec3::Z * d.pelvis_height)?;
+        add(
+            SegmentKind::Pelvis,
+            None,
+            Joint::Pelvis,
+            d.pelvis_height_m,
+            DVec3::Z * d.pelvis_height_m,
+        )?;
         add(
             SegmentKind::Thorax,
             None,
             Joint::Thoracic,
-            d.lumbar_length + d.thoracic_length,
-            DVec3::Z * d.thoracic_length,
+            d.lumbar_length_m + d.thoracic_length_m,
+            DVec3::Z * d.thoracic_length_m,
         )?;
         add(
             SegmentKind::HeadNeck,
             None,
             Joint::Head,
-            d.neck_length + d.head_length,
-            DVec3::Z * -d.neck_length,
+            d.neck_length_m + d.head_length_m,
+            DVec3::Z * -d.neck_length_m,
         )?;
         for side in [Side::Right, Side::Left] {
             let s = Some(side);
-            add(SegmentKind::Arm, s, Joint::shoulder(side), d.upper_arm_length, DVec3::ZERO)?;
-            add(SegmentKind::Forearm, s, Joint::elbow(side), d.forearm_length, DVec3::ZERO)?;
-            add(SegmentKind::Hand, s, Joint::wrist(side), d.hand_length, DVec3::ZERO)?;
-            add(SegmentKind::Thigh, s, Joint::hip(side), d.thigh_length, DVec3::ZERO)?;
-            add(SegmentKind::Leg, s, Joint::knee(side), d.shank_length, DVec3::ZERO)?;
+            add(SegmentKind::Arm, s, Joint::shoulder(side), d.upper_arm_length_m, DVec3::ZERO)?;
+            add(SegmentKind::Forearm, s, Joint::elbow(side), d.forearm_length_m, DVec3::ZERO)?;
+            add(SegmentKind::Hand, s, Joint::wrist(side), d.hand_length_m, DVec3::ZERO)?;
+            add(SegmentKind::Thigh, s, Joint::hip(side), d.thigh_length_m, DVec3::ZERO)?;
+            add(SegmentKind::Leg, s, Joint::knee(side), d.shank_length_m, DVec3::ZERO)?;
             add(SegmentKind::Foot, s, Joint::ankle(side), foot_len, DVec3::ZERO)?;
         }
         Ok(Body { dimensions, skeleton, segments })
@@ -400,7 +406,7 @@ impl Body {
     /// Sum of the segment masses, kg (within 0.5 % of the body mass: the Dumas relative
     /// masses add up to 0.996–0.999).
     pub fn total_mass(&self) -> f64 {
-        self.segments.iter().map(|s| s.mass).sum()
+        self.segments.iter().map(|s| s.mass_kg).sum()
     }
 
     /// Whole-body centre of mass in the world, from a forward-kinematics result.
@@ -418,8 +424,8 @@ impl Body {
         let mut sum = DVec3::ZERO;
         let mut m = 0.0;
         for s in &self.segments {
-            sum += s.mass * world.joint(s.joint).transform_point3(s.center_of_mass);
-            m += s.mass;
+            sum += s.mass_kg * world.joint(s.joint).transform_point3(s.center_of_mass);
+            m += s.mass_kg;
         }
         if m > 0.0 {
             sum / m
@@ -436,11 +442,11 @@ mod tests {
     #[test]
     fn reference_bodies_are_close_to_dumas() {
         let f = BodyDimensions::from_stature(1.61, Sex::Female).unwrap();
-        assert!((f.thigh_length - 0.379).abs() < 0.005, "{}", f.thigh_length);
+        assert!((f.thigh_length_m - 0.379).abs() < 0.005, "{}", f.thigh_length_m);
         let m = BodyDimensions::from_stature(1.77, Sex::Male).unwrap();
-        assert!((m.shank_length - 0.433).abs() < 0.005, "{}", m.shank_length);
-        assert!(m.hip_width > 0.14 && m.hip_width < 0.2);
-        assert!(m.toe_length > 0.01 && m.heel_back > 0.03);
+        assert!((m.shank_length_m - 0.433).abs() < 0.005, "{}", m.shank_length_m);
+        assert!(m.hip_width_m > 0.14 && m.hip_width_m < 0.2);
+        assert!(m.toe_length_m > 0.01 && m.heel_back_m > 0.03);
     }
 
     #[test]
@@ -448,11 +454,11 @@ mod tests {
         for (h, sex) in [(1.5, Sex::Female), (1.85, Sex::Male)] {
             let d = BodyDimensions::from_stature(h, sex).unwrap();
             let top = d.leg_length()
-                + d.pelvis_height
-                + d.lumbar_length
-                + d.thoracic_length
-                + d.neck_length
-                + d.head_length;
+                + d.pelvis_height_m
+                + d.lumbar_length_m
+                + d.thoracic_length_m
+                + d.neck_length_m
+                + d.head_length_m;
             assert!((top - h).abs() < 1e-12);
         }
     }
@@ -465,7 +471,7 @@ mod tests {
         let d = serde_json::to_string(b.dimensions()).unwrap();
         let back: BodyDimensions = serde_json::from_str(&d).unwrap();
         assert_eq!(back.sex, b.dimensions().sex);
-        assert!((back.thigh_length - b.dimensions().thigh_length).abs() < 1e-12);
-        assert!((back.shoulder_width - b.dimensions().shoulder_width).abs() < 1e-12);
+        assert!((back.thigh_length_m - b.dimensions().thigh_length_m).abs() < 1e-12);
+        assert!((back.shoulder_width_m - b.dimensions().shoulder_width_m).abs() < 1e-12);
     }
 }

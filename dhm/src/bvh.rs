@@ -35,7 +35,7 @@ use crate::skeleton::Skeleton;
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Motion {
     /// Time between frames, s (> 0).
-    pub frame_time: f64,
+    pub frame_time_s: f64,
     /// The poses, one per frame.
     pub poses: Vec<Pose>,
 }
@@ -45,15 +45,15 @@ impl Motion {
     ///
     /// ```
     /// let m = dhm::Motion::with_frame_rate(100.0);
-    /// assert!((m.frame_time - 0.01).abs() < 1e-15);
+    /// assert!((m.frame_time_s - 0.01).abs() < 1e-15);
     /// ```
     pub fn with_frame_rate(frame_rate: f64) -> Motion {
-        Motion { frame_time: 1.0 / frame_rate, poses: Vec::new() }
+        Motion { frame_time_s: 1.0 / frame_rate, poses: Vec::new() }
     }
 
     /// Duration, s (frames × frame time).
     pub fn duration(&self) -> f64 {
-        self.poses.len() as f64 * self.frame_time
+        self.poses.len() as f64 * self.frame_time_s
     }
 }
 
@@ -242,10 +242,10 @@ pub fn write_bvh_file(
 /// # Errors
 /// As [`write_bvh`].
 pub fn to_bvh_string(skeleton: &Skeleton, motion: &Motion, options: &BvhOptions) -> Result<String> {
-    if !(motion.frame_time.is_finite() && motion.frame_time > 0.0) {
+    if !(motion.frame_time_s.is_finite() && motion.frame_time_s > 0.0) {
         return Err(Error::InvalidMotion {
-            field: "frame_time",
-            message: format!("must be finite and > 0, is {}", motion.frame_time),
+            field: "frame_time_s",
+            message: format!("must be finite and > 0, is {}", motion.frame_time_s),
         });
     }
     if motion.poses.is_empty() {
@@ -268,8 +268,12 @@ pub fn to_bvh_string(skeleton: &Skeleton, motion: &Motion, options: &BvhOptions)
     let mut s = String::with_capacity(4096 + motion.poses.len() * 60 * (prec + 6));
     s.push_str("HIERARCHY\n");
     write_joint(&mut s, skeleton, Joint::Pelvis, 0, scale, prec);
-    let _ =
-        writeln!(s, "MOTION\nFrames: {}\nFrame Time: {:.9}", motion.poses.len(), motion.frame_time);
+    let _ = writeln!(
+        s,
+        "MOTION\nFrames: {}\nFrame Time: {:.9}",
+        motion.poses.len(),
+        motion.frame_time_s
+    );
     for p in &motion.poses {
         let pos = to_bvh(p.root_position) * scale;
         let (yaw, pitch, roll) = p.root_euler_zyx();
@@ -371,7 +375,7 @@ pub struct BvhDocument {
     /// Joints in file order (parents before children).
     pub joints: Vec<BvhJoint>,
     /// Frame time, s.
-    pub frame_time: f64,
+    pub frame_time_s: f64,
     /// One row of channel values per frame, in the joints' channel order.
     pub frames: Vec<Vec<f64>>,
 }
@@ -486,7 +490,7 @@ pub fn read_bvh(text: &str) -> Result<BvhDocument> {
             message: format!("unexpected `{t}` after the last frame"),
         });
     }
-    Ok(BvhDocument { joints, frame_time, frames })
+    Ok(BvhDocument { joints, frame_time_s: frame_time, frames })
 }
 
 fn parse_joint_header(
@@ -605,7 +609,7 @@ pub fn motion_from_document(doc: &BvhDocument, units: BvhUnits) -> Result<Motion
     }
     let scale = units.per_metre();
     let mut motion =
-        Motion { frame_time: doc.frame_time, poses: Vec::with_capacity(doc.frames.len()) };
+        Motion { frame_time_s: doc.frame_time_s, poses: Vec::with_capacity(doc.frames.len()) };
     let per_frame = doc.channel_count();
     for (fi, row) in doc.frames.iter().enumerate() {
         if row.len() != per_frame {

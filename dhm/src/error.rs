@@ -81,7 +81,7 @@ pub enum Error {
     /// A motion that cannot be exported (bad frame time, non-finite pose, ...).
     #[error("invalid motion, `{field}`: {message}")]
     InvalidMotion {
-        /// `"frame_time"` or `"poses[i]"`-like description of the field.
+        /// `"frame_time_s"` or `"poses[i]"`-like description of the field.
         field: &'static str,
         /// What is wrong.
         message: String,

@@ -295,9 +295,9 @@ impl Joint {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JointLimits {
     /// Lower limit (radians).
-    pub min: f64,
+    pub min_rad: f64,
     /// Upper limit (radians).
-    pub max: f64,
+    pub max_rad: f64,
 }
 
 impl JointLimits {
@@ -305,28 +305,28 @@ impl JointLimits {
     ///
     /// ```
     /// let l = dhm::JointLimits::from_degrees(0.0, 135.0);
-    /// assert!((l.max - 135f64.to_radians()).abs() < 1e-12);
+    /// assert!((l.max_rad - 135f64.to_radians()).abs() < 1e-12);
     /// ```
     pub fn from_degrees(min_deg: f64, max_deg: f64) -> JointLimits {
-        JointLimits { min: min_deg.to_radians(), max: max_deg.to_radians() }
+        JointLimits { min_rad: min_deg.to_radians(), max_rad: max_deg.to_radians() }
     }
 
     /// `value` clamped into `[min, max]`; NaN stays NaN.
     pub fn clamp(&self, value: f64) -> f64 {
-        value.max(self.min).min(self.max)
+        value.max(self.min_rad).min(self.max_rad)
     }
 
     /// Whether `min <= value <= max` (false for NaN).
     pub fn contains(&self, value: f64) -> bool {
-        value >= self.min && value <= self.max
+        value >= self.min_rad && value <= self.max_rad
     }
 
     /// Whether the limits are finite, ordered and narrower than a full turn.
     pub fn is_valid(&self) -> bool {
-        self.min.is_finite()
-            && self.max.is_finite()
-            && self.min <= self.max
-            && self.max - self.min < 2.0 * PI
+        self.min_rad.is_finite()
+            && self.max_rad.is_finite()
+            && self.min_rad <= self.max_rad
+            && self.max_rad - self.min_rad < 2.0 * PI
     }
 }
 

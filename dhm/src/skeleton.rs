@@ -53,30 +53,33 @@ impl Skeleton {
         d.validate()?;
         let mut o = [DVec3::ZERO; JOINT_COUNT];
         let z = |v: f64| DVec3::new(0.0, 0.0, v);
-        o[Joint::Lumbar.index()] = z(d.pelvis_height);
-        o[Joint::Thoracic.index()] = z(d.lumbar_length);
-        o[Joint::Neck.index()] = z(d.thoracic_length);
-        o[Joint::Head.index()] = z(d.neck_length);
+        o[Joint::Lumbar.index()] = z(d.pelvis_height_m);
+        o[Joint::Thoracic.index()] = z(d.lumbar_length_m);
+        o[Joint::Neck.index()] = z(d.thoracic_length_m);
+        o[Joint::Head.index()] = z(d.neck_length_m);
         for side in [Side::Right, Side::Left] {
             let y = side.lateral_sign();
-            o[Joint::shoulder(side).index()] =
-                DVec3::new(0.0, y * d.shoulder_width / 2.0, d.thoracic_length - d.shoulder_drop);
-            o[Joint::elbow(side).index()] = z(-d.upper_arm_length);
-            o[Joint::wrist(side).index()] = z(-d.forearm_length);
-            o[Joint::hip(side).index()] = DVec3::new(0.0, y * d.hip_width / 2.0, 0.0);
-            o[Joint::knee(side).index()] = z(-d.thigh_length);
-            o[Joint::ankle(side).index()] = z(-d.shank_length);
+            o[Joint::shoulder(side).index()] = DVec3::new(
+                0.0,
+                y * d.shoulder_width_m / 2.0,
+                d.thoracic_length_m - d.shoulder_drop_m,
+            );
+            o[Joint::elbow(side).index()] = z(-d.upper_arm_length_m);
+            o[Joint::wrist(side).index()] = z(-d.forearm_length_m);
+            o[Joint::hip(side).index()] = DVec3::new(0.0, y * d.hip_width_m / 2.0, 0.0);
+            o[Joint::knee(side).index()] = z(-d.thigh_length_m);
+            o[Joint::ankle(side).index()] = z(-d.shank_length_m);
             o[Joint::toe(side).index()] =
-                DVec3::new(d.toe_joint_forward, 0.0, d.toe_joint_height - d.ankle_height);
+                DVec3::new(d.toe_joint_forward_m, 0.0, d.toe_joint_height_m - d.ankle_height_m);
         }
         let limits = Dof::ALL.map(Dof::default_limits);
         Ok(Skeleton {
             offsets: o,
             limits,
-            heel: [DVec3::new(-d.heel_back, 0.0, -d.ankle_height); 2],
-            toe_tip: [DVec3::new(d.toe_length, 0.0, -d.toe_joint_height); 2],
-            hand_tip: [z(-d.hand_length); 2],
-            head_top: z(d.head_length),
+            heel: [DVec3::new(-d.heel_back_m, 0.0, -d.ankle_height_m); 2],
+            toe_tip: [DVec3::new(d.toe_length_m, 0.0, -d.toe_joint_height_m); 2],
+            hand_tip: [z(-d.hand_length_m); 2],
+            head_top: z(d.head_length_m),
             standing_root_height: d.leg_length(),
         })
     }
@@ -165,7 +168,11 @@ impl Skeleton {
     /// ```
     pub fn set_limits(&mut self, dof: Dof, limits: JointLimits) -> Result<()> {
         if !limits.is_valid() {
-            return Err(Error::InvalidLimits { dof: dof.name(), min: limits.min, max: limits.max });
+            return Err(Error::InvalidLimits {
+                dof: dof.name(),
+                min: limits.min_rad,
+                max: limits.max_rad,
+            });
         }
         self.limits[dof.index()] = limits;
         Ok(())
@@ -181,7 +188,7 @@ impl Skeleton {
         for d in Dof::ALL {
             let l = self.limits(d);
             let a = &mut pose.angles[d.index()];
-            *a = if a.is_nan() { l.min } else { l.clamp(*a) };
+            *a = if a.is_nan() { l.min_rad } else { l.clamp(*a) };
         }
     }
 

@@ -11,23 +11,23 @@ type Setter = fn(&mut BodyDimensions, f64);
 
 fn fields() -> Vec<(&'static str, Setter)> {
     vec![
-        ("stature", |d, v| d.stature = v),
-        ("mass", |d, v| d.mass = v),
-        ("pelvis_height", |d, v| d.pelvis_height = v),
-        ("lumbar_length", |d, v| d.lumbar_length = v),
-        ("thoracic_length", |d, v| d.thoracic_length = v),
-        ("neck_length", |d, v| d.neck_length = v),
-        ("head_length", |d, v| d.head_length = v),
-        ("shoulder_width", |d, v| d.shoulder_width = v),
-        ("upper_arm_length", |d, v| d.upper_arm_length = v),
-        ("forearm_length", |d, v| d.forearm_length = v),
-        ("hand_length", |d, v| d.hand_length = v),
-        ("hip_width", |d, v| d.hip_width = v),
-        ("thigh_length", |d, v| d.thigh_length = v),
-        ("shank_length", |d, v| d.shank_length = v),
-        ("ankle_height", |d, v| d.ankle_height = v),
-        ("toe_joint_forward", |d, v| d.toe_joint_forward = v),
-        ("toe_length", |d, v| d.toe_length = v),
+        ("stature_m", |d, v| d.stature_m = v),
+        ("mass_kg", |d, v| d.mass_kg = v),
+        ("pelvis_height_m", |d, v| d.pelvis_height_m = v),
+        ("lumbar_length_m", |d, v| d.lumbar_length_m = v),
+        ("thoracic_length_m", |d, v| d.thoracic_length_m = v),
+        ("neck_length_m", |d, v| d.neck_length_m = v),
+        ("head_length_m", |d, v| d.head_length_m = v),
+        ("shoulder_width_m", |d, v| d.shoulder_width_m = v),
+        ("upper_arm_length_m", |d, v| d.upper_arm_length_m = v),
+        ("forearm_length_m", |d, v| d.forearm_length_m = v),
+        ("hand_length_m", |d, v| d.hand_length_m = v),
+        ("hip_width_m", |d, v| d.hip_width_m = v),
+        ("thigh_length_m", |d, v| d.thigh_length_m = v),
+        ("shank_length_m", |d, v| d.shank_length_m = v),
+        ("ankle_height_m", |d, v| d.ankle_height_m = v),
+        ("toe_joint_forward_m", |d, v| d.toe_joint_forward_m = v),
+        ("toe_length_m", |d, v| d.toe_length_m = v),
     ]
 }
 
@@ -74,13 +74,13 @@ proptest! {
         let s = body.skeleton();
         let mut w = WorldTransforms::default();
         s.forward_kinematics(&s.rest_pose(), &mut w);
-        prop_assert!((w.head_top().z - d.stature).abs() < 1e-12);
+        prop_assert!((w.head_top().z - d.stature_m).abs() < 1e-12);
         for side in [Side::Left, Side::Right] {
             prop_assert!(w.heel(side).z.abs() < 1e-12 && w.toe_tip(side).z.abs() < 1e-12);
             prop_assert!(w.heel(side).x < w.ankle(side).x && w.ankle(side).x < w.toe_tip(side).x);
         }
-        prop_assert!(body.segments().iter().all(|g| g.mass > 0.0));
-        prop_assert!((body.total_mass() - d.mass).abs() < 0.005 * d.mass);
+        prop_assert!(body.segments().iter().all(|g| g.mass_kg > 0.0));
+        prop_assert!((body.total_mass() - d.mass_kg).abs() < 0.005 * d.mass_kg);
         assert_lengths_kept(s, &s.rest_pose());
     }
 }
@@ -90,9 +90,9 @@ fn two_reference_bodies() {
     let woman = Body::new(1.50, Sex::Female, None).unwrap();
     let man = Body::new(1.85, Sex::Male, None).unwrap();
     let (dw, dm) = (woman.dimensions(), man.dimensions());
-    assert!(dm.thigh_length > dw.thigh_length && dm.hip_width < dm.shoulder_width);
+    assert!(dm.thigh_length_m > dw.thigh_length_m && dm.hip_width_m < dm.shoulder_width_m);
     // close to the Dumas means scaled by stature
-    assert!((dw.thigh_length - 0.379 * 1.50 / 1.61).abs() < 0.01);
-    assert!((dm.shank_length - 0.433 * 1.85 / 1.77).abs() < 0.01);
-    assert!((dw.mass - 22.0 * 1.5 * 1.5).abs() < 1e-9);
+    assert!((dw.thigh_length_m - 0.379 * 1.50 / 1.61).abs() < 0.01);
+    assert!((dm.shank_length_m - 0.433 * 1.85 / 1.77).abs() < 0.01);
+    assert!((dw.mass_kg - 22.0 * 1.5 * 1.5).abs() < 1e-9);
 }

@@ -34,7 +34,7 @@ fn assert_same_motion(
     pos_tol: f64,
 ) -> Result<(), TestCaseError> {
     prop_assert_eq!(a.poses.len(), b.poses.len());
-    prop_assert!((a.frame_time - b.frame_time).abs() < 1e-9);
+    prop_assert!((a.frame_time_s - b.frame_time_s).abs() < 1e-9);
     for (p, q) in a.poses.iter().zip(&b.poses) {
         for d in Dof::ALL {
             prop_assert!(
@@ -82,7 +82,7 @@ fn via_bvh_anim(text: &str) -> BvhDocument {
         .collect();
     let frames =
         parsed.frames().map(|f| f.as_slice().iter().map(|v| *v as f64).collect()).collect();
-    BvhDocument { joints, frame_time: parsed.frame_time().as_secs_f64(), frames }
+    BvhDocument { joints, frame_time_s: parsed.frame_time().as_secs_f64(), frames }
 }
 
 proptest! {
@@ -94,7 +94,7 @@ proptest! {
     fn round_trip_own_reader(body in body(), poses in prop::collection::vec(pose_strategy(), 1..4), cm in prop::bool::ANY) {
         let s = body.skeleton();
         let units = if cm { BvhUnits::Centimetres } else { BvhUnits::Metres };
-        let motion = Motion { frame_time: 1.0 / 30.0, poses: poses.iter().map(|p| make_pose(s, p)).collect() };
+        let motion = Motion { frame_time_s: 1.0 / 30.0, poses: poses.iter().map(|p| make_pose(s, p)).collect() };
         let text = bvh::to_bvh_string(s, &motion, &BvhOptions { units, decimals: 6 }).expect("valid motion");
         let back = bvh::motion_from_bvh(&text, units).expect("reads back");
         assert_same_motion(&motion, &back, 1e-7, 1e-5)?;
@@ -105,7 +105,7 @@ proptest! {
     #[test]
     fn round_trip_bvh_anim(body in body(), poses in prop::collection::vec(pose_strategy(), 1..3)) {
         let s = body.skeleton();
-        let motion = Motion { frame_time: 0.01, poses: poses.iter().map(|p| make_pose(s, p)).collect() };
+        let motion = Motion { frame_time_s: 0.01, poses: poses.iter().map(|p| make_pose(s, p)).collect() };
         let text = bvh::to_bvh_string(s, &motion, &BvhOptions::default()).expect("valid motion");
         let ours = bvh::read_bvh(&text).expect("parses");
         let theirs = via_bvh_anim(&text);
@@ -127,7 +127,7 @@ proptest! {
 fn hierarchy_is_what_blender_needs() {
     let body = dhm::Body::new(1.85, dhm::Sex::Male, None).unwrap();
     let s = body.skeleton();
-    let motion = Motion { frame_time: 0.01, poses: vec![s.rest_pose()] };
+    let motion = Motion { frame_time_s: 0.01, poses: vec![s.rest_pose()] };
     let text = bvh::to_bvh_string(s, &motion, &BvhOptions::default()).unwrap();
     let doc = bvh::read_bvh(&text).unwrap();
     assert_eq!(doc.joints.len(), dhm::JOINT_COUNT);
@@ -172,22 +172,22 @@ fn bad_motions_and_files_are_errors() {
     let body = dhm::Body::new(1.6, dhm::Sex::Female, None).unwrap();
     let s = body.skeleton();
     let opts = BvhOptions::default();
-    let empty = Motion { frame_time: 0.01, poses: vec![] };
+    let empty = Motion { frame_time_s: 0.01, poses: vec![] };
     assert!(matches!(
         bvh::to_bvh_string(s, &empty, &opts),
         Err(dhm::Error::InvalidMotion { field: "poses", .. })
     ));
-    let zero = Motion { frame_time: 0.0, poses: vec![s.rest_pose()] };
+    let zero = Motion { frame_time_s: 0.0, poses: vec![s.rest_pose()] };
     assert!(matches!(
         bvh::to_bvh_string(s, &zero, &opts),
-        Err(dhm::Error::InvalidMotion { field: "frame_time", .. })
+        Err(dhm::Error::InvalidMotion { field: "frame_time_s", .. })
     ));
     let mut p = s.rest_pose();
     p.root_orientation = DQuat::from_xyzw(f64::NAN, 0.0, 0.0, 1.0);
-    let nan = Motion { frame_time: 0.01, poses: vec![p] };
+    let nan = Motion { frame_time_s: 0.01, poses: vec![p] };
     assert!(bvh::to_bvh_string(s, &nan, &opts).is_err());
     let good =
-        bvh::to_bvh_string(s, &Motion { frame_time: 0.01, poses: vec![s.rest_pose(); 2] }, &opts)
+        bvh::to_bvh_string(s, &Motion { frame_time_s: 0.01, poses: vec![s.rest_pose(); 2] }, &opts)
             .unwrap();
     // truncated: one frame missing
     let cut: String = good.lines().take(good.lines().count() - 1).collect::<Vec<_>>().join("\n");

@@ -80,7 +80,7 @@ proptest! {
         let sol = solve_heel(&cfg, s, &start, side, target);
         prop_assert!(sol.outcome.converged, "{:?}", sol.outcome);
         let e = (heel(s, &sol.pose, side) - target).length();
-        prop_assert!(e < cfg.tolerance && (e - sol.outcome.error).abs() < 1e-12);
+        prop_assert!(e < cfg.tolerance_m && (e - sol.outcome.error_m).abs() < 1e-12);
         assert_finite_within_limits(s, &sol.pose);
         assert_lengths_kept(s, &sol.pose);
     }
@@ -100,8 +100,8 @@ proptest! {
         let sol = solve_heel(&cfg, s, &start, side, target);
         assert_finite_within_limits(s, &sol.pose);
         assert_lengths_kept(s, &sol.pose);
-        prop_assert!(sol.outcome.error <= e0 + 1e-12, "{} > {}", sol.outcome.error, e0);
-        prop_assert!(sol.outcome.error.is_finite());
+        prop_assert!(sol.outcome.error_m <= e0 + 1e-12, "{} > {}", sol.outcome.error_m, e0);
+        prop_assert!(sol.outcome.error_m.is_finite());
     }
 
     /// The closest reach: for targets of any kind, the pelvis-fixed CCD result is no worse
@@ -126,14 +126,14 @@ proptest! {
             for d in dofs { p.set_angle(d, angle_in(s, d, next(), None)); }
             sampled = sampled.min((heel(s, &p, side) - target).length());
         }
-        prop_assert!(sol.outcome.error <= sampled + 1e-3, "ccd {} sampled {}", sol.outcome.error, sampled);
+        prop_assert!(sol.outcome.error_m <= sampled + 1e-3, "ccd {} sampled {}", sol.outcome.error_m, sampled);
         if !sol.outcome.converged {
             for d in dofs {
                 for step in [-0.5f64, 0.5] {
                     let mut p = sol.pose;
                     p.set_angle(d, s.limits(d).clamp(p.angle(d) + step.to_radians()));
                     let e = (heel(s, &p, side) - target).length();
-                    prop_assert!(e > sol.outcome.error - 1e-4, "{} {step}: {e} < {}", d.name(), sol.outcome.error);
+                    prop_assert!(e > sol.outcome.error_m - 1e-4, "{} {step}: {e} < {}", d.name(), sol.outcome.error_m);
                 }
             }
         }
@@ -200,7 +200,7 @@ proptest! {
         let start = if keyframe { Pose::gait_heel_strike(s, side) } else { s.rest_pose() };
         let ccd = configs()[cfg];
         let two = TwoLinkLegIk::default();
-        for (solver, tol) in [(&ccd as &dyn IkSolver, ccd.tolerance), (&two, two.tolerance)] {
+        for (solver, tol) in [(&ccd as &dyn IkSolver, ccd.tolerance_m), (&two, two.tolerance_m)] {
             let d = DVec3::from_array(dir).normalize_or_zero() * tol * frac;
             let target = heel(s, &start, side) + d;
             let sol = solve_heel(solver, s, &start, side, target);
@@ -220,7 +220,7 @@ proptest! {
         let (target_p, mut pose) = two_link_round_trip_setup(s, side, &u);
         let out = TwoLinkLegIk::default().solve_ankle_in_pelvis(s, &mut pose, side, target_p);
         prop_assert!(out.reachable, "{out:?}");
-        prop_assert!(out.error < 1e-9, "{out:?}");
+        prop_assert!(out.error_m < 1e-9, "{out:?}");
         let mut w = WorldTransforms::default();
         s.forward_kinematics(&pose, &mut w);
         let got = pose.root_frame().inverse().transform_point3(w.ankle(side));
@@ -239,7 +239,7 @@ proptest! {
         let mut pose = s.rest_pose();
         let target = DVec3::from_array(t);
         let out = TwoLinkLegIk::default().solve_ankle_in_pelvis(s, &mut pose, side, target);
-        prop_assert!(out.error.is_finite());
+        prop_assert!(out.error_m.is_finite());
         assert_finite_within_limits(s, &pose);
         knee_bends_forward(s, &pose, side)?;
         let hip = s.offset(Joint::hip(side));
@@ -256,10 +256,10 @@ proptest! {
             let free = [l.hip_flexion, l.hip_abduction].iter().all(|dof| {
                 let lim = s.limits(*dof);
                 let a = pose.angle(*dof);
-                a > lim.min + 1e-12 && a < lim.max - 1e-12
+                a > lim.min_rad + 1e-12 && a < lim.max_rad - 1e-12
             });
             if free {
-                prop_assert!((out.error - (d - reach)).abs() < 1e-9, "{} vs {}", out.error, d - reach);
+                prop_assert!((out.error_m - (d - reach)).abs() < 1e-9, "{} vs {}", out.error_m, d - reach);
                 prop_assert!((ankle - hip).normalize().dot((target - hip).normalize()) > 1.0 - 1e-12);
             }
         }
@@ -281,7 +281,7 @@ proptest! {
         let solver = TwoLinkLegIk::default();
         let sol = solver.solve(s, &start, &IkGoal::heel(side, target)).expect("valid");
         prop_assert!(sol.outcome.converged, "{:?}", sol.outcome);
-        prop_assert!((heel(s, &sol.pose, side) - target).length() < solver.tolerance);
+        prop_assert!((heel(s, &sol.pose, side) - target).length() < solver.tolerance_m);
     }
 }
 
@@ -318,7 +318,7 @@ fn ccd_rejects_bad_input() {
         Err(dhm::Error::NonFinitePose { field }) => assert_eq!(field, "knee_l_flexion"),
         other => panic!("{other:?}"),
     }
-    let zero_tol = CcdIk { tolerance: 0.0, ..CcdIk::default() };
+    let zero_tol = CcdIk { tolerance_m: 0.0, ..CcdIk::default() };
     assert!(matches!(
         zero_tol.solve(s, &start, &IkGoal::heel(Side::Left, DVec3::ZERO)),
         Err(dhm::Error::InvalidParameter { field: "tolerance", .. })
@@ -377,7 +377,7 @@ fn two_link_round_trip_on_the_limits() {
                 // 1.5e-8 rad (acos near 1, ε = 2⁻⁵³); the ankle then moves by up to
                 // 0.45 m × 3e-8 ≈ 1.4e-8 m, which a hip on its limit cannot take back.
                 let bound = if u[3] == 0.0 { 5e-8 } else { 1e-9 };
-                assert!(out.reachable && out.error < bound, "{stature} {side:?} {u:?}: {out:?}");
+                assert!(out.reachable && out.error_m < bound, "{stature} {side:?} {u:?}: {out:?}");
                 assert_finite_within_limits(s, &pose);
             }
         }

@@ -145,7 +145,7 @@ fn keep_toes_above(skeleton: &Skeleton, pose: &mut Pose, swing: Side, floor: f64
     }
     // ankle: dorsiflex with the toes kept flat
     let d0 = pose.angle(dorsi);
-    let d1 = skeleton.limits(dorsi).max.max(d0);
+    let d1 = skeleton.limits(dorsi).max_rad.max(d0);
     let set = |pose: &mut Pose, d: f64| {
         pose.set_angle(dorsi, d);
         pose.set_angle(toe, t0);

@@ -45,7 +45,7 @@ pub const FINISH_RADIUS: f64 = 0.02;
 /// so the heel, not the toes, lands).
 pub fn method_solver(tolerance: f64) -> CcdIk {
     CcdIk {
-        tolerance,
+        tolerance_m: tolerance,
         hip_symmetry: true,
         anchor: Anchor::OppositeFoot(FootPoint::ToeTip),
         include_ankle: false,
@@ -165,7 +165,10 @@ pub(crate) fn target_posture(
         ] {
             let l = skeleton.limits(dof);
             let q = pose.angle(dof);
-            let narrowed = JointLimits { min: (q - half).max(l.min), max: (q + half).min(l.max) };
+            let narrowed = JointLimits {
+                min_rad: (q - half).max(l.min_rad),
+                max_rad: (q + half).min(l.max_rad),
+            };
             if narrowed.is_valid() {
                 skeleton.set_limits(dof, narrowed)?;
             }

@@ -69,7 +69,7 @@ impl IkSolver for Stuck {
     fn solve(&self, _: &Skeleton, start: &Pose, _: &IkGoal) -> dhm::Result<IkSolution> {
         Ok(IkSolution {
             pose: *start,
-            outcome: IkOutcome { converged: false, error: f64::INFINITY, iterations: 1 },
+            outcome: IkOutcome { converged: false, error_m: f64::INFINITY, iterations: 1 },
         })
     }
 }
@@ -83,7 +83,7 @@ impl LegIk for Stuck {
         _: FootPoint,
         _: DVec3,
     ) -> IkOutcome {
-        IkOutcome { converged: false, error: f64::INFINITY, iterations: 1 }
+        IkOutcome { converged: false, error_m: f64::INFINITY, iterations: 1 }
     }
 }
 

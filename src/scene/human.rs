@@ -197,7 +197,7 @@ pub(crate) fn add_walk_animation(
     nodes: &[Index<json::Node>; JOINT_COUNT],
     motion: &Motion,
 ) -> bool {
-    let dt = motion.frame_time;
+    let dt = motion.frame_time_s;
     if motion.poses.is_empty() || !(dt.is_finite() && dt > 0.0) {
         return false;
     }

@@ -40,7 +40,7 @@ const FOOT_R: f64 = 0.04;
 /// The body's capsules in the posture `world` (from forward kinematics): trunk (two),
 /// head, and per side upper arm, forearm, hand, thigh, shank, foot.
 pub fn capsules(body: &Body, world: &WorldTransforms) -> [Capsule; 15] {
-    let s = body.dimensions().stature / REFERENCE_STATURE_M;
+    let s = body.dimensions().stature_m / REFERENCE_STATURE_M;
     let p = |j: Joint| world.position(j);
     let cap = |name, a, b, r: f64| Capsule { name, a, b, radius: r * s };
     let side = |sd: Side| {
@@ -124,7 +124,7 @@ pub fn min_body_clearance(
 ) -> Option<(f64, DVec3, &'static str)> {
     let (walk, body) = (ctx.walk?, ctx.body?);
     let sk = body.skeleton();
-    let s = body.dimensions().stature / REFERENCE_STATURE_M;
+    let s = body.dimensions().stature_m / REFERENCE_STATURE_M;
     let reach = REACH_M * s + search_radius_m;
     let mut world = WorldTransforms::default();
     let mut best: Option<(f64, DVec3, &'static str)> = None;

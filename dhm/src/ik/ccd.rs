@@ -69,13 +69,13 @@ pub enum Anchor {
 /// s.forward_kinematics(&start, &mut w);
 /// let target = w.heel(Side::Right) + glam::DVec3::new(0.05, 0.01, 0.0);
 /// let sol = CcdIk::method().solve(s, &start, &IkGoal::heel(Side::Right, target))?;
-/// assert!(sol.outcome.converged && sol.outcome.error < 0.005);
+/// assert!(sol.outcome.converged && sol.outcome.error_m < 0.005);
 /// # Ok::<(), dhm::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CcdIk {
     /// Stop when the effector is closer than this to the target, m (the method: 5 mm).
-    pub tolerance: f64,
+    pub tolerance_m: f64,
     /// Maximum number of sweeps over the chain per descent (the first one and each restart;
     /// > 0).
     pub max_iterations: u32,
@@ -105,7 +105,7 @@ impl Default for CcdIk {
     /// moves on, 16 restarts.
     fn default() -> CcdIk {
         CcdIk {
-            tolerance: 0.005,
+            tolerance_m: 0.005,
             max_iterations: 64,
             hip_symmetry: false,
             anchor: Anchor::Pelvis,
@@ -154,16 +154,16 @@ impl CcdIk {
         effector: FootPoint,
         target: DVec3,
     ) -> Result<IkSolution> {
-        check_parameters(self.tolerance, self.max_iterations)?;
+        check_parameters(self.tolerance_m, self.max_iterations)?;
         check_inputs(start, target)?;
         let root = start.root_frame();
         let err0 = (LegChain::compute_with_root(skeleton, &root, start, side).point(effector)
             - target)
             .length();
-        if err0 < self.tolerance {
+        if err0 < self.tolerance_m {
             return Ok(IkSolution {
                 pose: *start,
-                outcome: IkOutcome { converged: true, error: err0, iterations: 0 },
+                outcome: IkOutcome { converged: true, error_m: err0, iterations: 0 },
             });
         }
         let ctx = Ctx::new(self, skeleton, start, side, effector, target);
@@ -175,7 +175,7 @@ impl CcdIk {
         let mut best = pose;
         // CCD with joint limits can stall in a local minimum (a joint pinned at a limit).
         // Restart from a few seeds and keep the best (see `restarts`).
-        if best_err >= self.tolerance {
+        if best_err >= self.tolerance_m {
             for seed in 0..self.restarts as usize {
                 let mut p = ctx.seed(&best, seed);
                 let (e, it) = ctx.descend(&mut p, self.max_iterations);
@@ -184,7 +184,7 @@ impl CcdIk {
                     best_err = e;
                     best = p;
                 }
-                if best_err < self.tolerance {
+                if best_err < self.tolerance_m {
                     break;
                 }
             }
@@ -197,7 +197,7 @@ impl CcdIk {
         let error = (LegChain::compute(skeleton, &pose, side).point(effector) - target).length();
         Ok(IkSolution {
             pose,
-            outcome: IkOutcome { converged: error < self.tolerance, error, iterations },
+            outcome: IkOutcome { converged: error < self.tolerance_m, error_m: error, iterations },
         })
     }
 }
@@ -295,13 +295,16 @@ impl<'a> Ctx<'a> {
         let dof = self.chain_dofs[k];
         let lim = self.skeleton.limits(dof);
         let q = pose.angles[dof.index()];
-        let (mut lo, mut hi) = (lim.min - q, lim.max - q);
+        let (mut lo, mut hi) = (lim.min_rad - q, lim.max_rad - q);
         if self.coupled && k < 3 {
             let f = HIP_SYMMETRY_COUPLING[k];
             let ol = self.skeleton.limits(self.other_hip[k]);
             let oq = pose.angles[self.other_hip[k].index()];
-            let (l2, h2) =
-                if f > 0.0 { (ol.min - oq, ol.max - oq) } else { (oq - ol.max, oq - ol.min) };
+            let (l2, h2) = if f > 0.0 {
+                (ol.min_rad - oq, ol.max_rad - oq)
+            } else {
+                (oq - ol.max_rad, oq - ol.min_rad)
+            };
             lo = lo.max(l2);
             hi = hi.min(h2);
         }
@@ -375,12 +378,12 @@ impl<'a> Ctx<'a> {
                 }
             }
             err = (h - a - self.t_rel).length();
-            if self.cfg.pattern_moves && err >= self.cfg.tolerance {
+            if self.cfg.pattern_moves && err >= self.cfg.tolerance_m {
                 err = self.pattern_move(pose, &base, err);
             }
             // Stop when within tolerance or when a sweep gains less than 0.1 % (a stall at a
             // limit, a local minimum or an unreachable target).
-            if err < self.cfg.tolerance || previous - err < 1e-3 * err + 1e-9 {
+            if err < self.cfg.tolerance_m || previous - err < 1e-3 * err + 1e-9 {
                 break;
             }
             previous = err;
@@ -401,10 +404,10 @@ impl<'a> Ctx<'a> {
             dir[i] = step;
             let l = self.skeleton.limits(*d);
             if step > 0.0 {
-                lam_max = lam_max.min((l.max - q) / step);
+                lam_max = lam_max.min((l.max_rad - q) / step);
                 any = true;
             } else if step < 0.0 {
-                lam_max = lam_max.min((l.min - q) / step);
+                lam_max = lam_max.min((l.min_rad - q) / step);
                 any = true;
             }
         }
@@ -461,7 +464,7 @@ impl<'a> Ctx<'a> {
                 let u = (state >> 11) as f64 / (1u64 << 53) as f64;
                 let l = self.skeleton.limits(self.chain_dofs[k]);
                 let q = p.angles[self.chain_dofs[k].index()];
-                self.apply(&mut p, k, l.min + u * (l.max - l.min) - q);
+                self.apply(&mut p, k, l.min_rad + u * (l.max_rad - l.min_rad) - q);
             }
             if which % 2 == 1 {
                 return p;
@@ -476,7 +479,7 @@ impl<'a> Ctx<'a> {
             None => DVec3::ZERO,
         };
         let goal = IkGoal { side: self.side, effector: self.effector, target: self.t_rel + anchor };
-        let solver = TwoLinkLegIk { tolerance: self.cfg.tolerance * 0.5 };
+        let solver = TwoLinkLegIk { tolerance_m: self.cfg.tolerance_m * 0.5 };
         if let Ok(sol) = solver.solve(self.skeleton, &p, &goal) {
             for k in [0, 1, 3] {
                 let d = self.chain_dofs[k];
@@ -501,7 +504,7 @@ impl IkSolver for CcdIk {
         goal: &IkGoal,
         tolerance: f64,
     ) -> Result<IkSolution> {
-        CcdIk { tolerance, ..*self }.solve(skeleton, start, goal)
+        CcdIk { tolerance_m: tolerance, ..*self }.solve(skeleton, start, goal)
     }
 }
 

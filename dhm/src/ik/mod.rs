@@ -53,7 +53,7 @@ pub struct IkOutcome {
     pub converged: bool,
     /// Final distance between the effector (by forward kinematics of the returned pose) and
     /// the target, m.
-    pub error: f64,
+    pub error_m: f64,
     /// Iterations used (CCD: sweeps, restarts included; two-link: 1); 0 when the start pose
     /// already reached the target.
     pub iterations: u32,
@@ -76,7 +76,7 @@ pub struct IkSolution {
 /// this trait, so a tool can plug in its own solver):
 ///
 /// * Units: metres and radians; the goal's target is in the world frame.
-/// * `outcome.error` is honest: the distance from the goal's effector, by forward kinematics
+/// * `outcome.error_m` is honest: the distance from the goal's effector, by forward kinematics
 ///   of the returned pose, to the target; `outcome.converged` is `error < tolerance` (the
 ///   solver's own, or the one given to [`solve_within`](Self::solve_within)). A caller may
 ///   take the pose whatever `converged` says, so it must be the best reach found.
@@ -127,7 +127,7 @@ pub trait IkSolver {
     ) -> Result<IkSolution> {
         check_parameters(tolerance, 1)?;
         let mut sol = self.solve(skeleton, start, goal)?;
-        sol.outcome.converged = sol.outcome.error < tolerance;
+        sol.outcome.converged = sol.outcome.error_m < tolerance;
         Ok(sol)
     }
 }
@@ -154,7 +154,7 @@ pub trait IkSolver {
 /// let target = hip + glam::DVec3::new(0.1, 0.0, -0.8);
 /// let solver: &dyn LegIk = &TwoLinkLegIk::default();
 /// let out = solver.solve_in_pelvis(s, &mut pose, Side::Left, FootPoint::Ankle, target);
-/// assert!(out.converged && out.error < 1e-9);
+/// assert!(out.converged && out.error_m < 1e-9);
 /// # Ok::<(), dhm::Error>(())
 /// ```
 pub trait LegIk {

@@ -21,7 +21,7 @@ pub struct TwoLinkOutcome {
     pub reachable: bool,
     /// Distance from the achieved ankle centre to the target, m (infinite for a non-finite
     /// target, which leaves the pose unchanged).
-    pub error: f64,
+    pub error_m: f64,
 }
 
 /// The analytic leg solver (SPEC B5's per-frame swing-leg IK).
@@ -41,7 +41,7 @@ pub struct TwoLinkOutcome {
 /// let hip = s.offset(dhm::Joint::RightHip);
 /// let target = hip + DVec3::new(0.10, 0.0, -(s.thigh_length(Side::Right) + s.shank_length(Side::Right)) + 0.15);
 /// let out = TwoLinkLegIk::default().solve_ankle_in_pelvis(s, &mut pose, Side::Right, target);
-/// assert!(out.reachable && out.error < 1e-9);
+/// assert!(out.reachable && out.error_m < 1e-9);
 /// assert!(pose.angle(dhm::Dof::RightKneeFlexion) > 0.0);
 /// # Ok::<(), dhm::Error>(())
 /// ```
@@ -49,13 +49,13 @@ pub struct TwoLinkOutcome {
 pub struct TwoLinkLegIk {
     /// Below this error the outcome counts as `reachable` and, through [`IkSolver`], as
     /// converged, m (the closed form itself is exact to rounding for reachable targets).
-    pub tolerance: f64,
+    pub tolerance_m: f64,
 }
 
 impl Default for TwoLinkLegIk {
     /// 1 µm.
     fn default() -> TwoLinkLegIk {
-        TwoLinkLegIk { tolerance: 1e-6 }
+        TwoLinkLegIk { tolerance_m: 1e-6 }
     }
 }
 
@@ -91,7 +91,7 @@ impl TwoLinkLegIk {
     /// let heel_p = pose.root_frame().inverse().transform_point3(w.heel(Side::Left));
     /// let target = heel_p + glam::DVec3::new(0.04, 0.0, 0.02);
     /// let out = TwoLinkLegIk::default().solve_in_pelvis(s, &mut pose, Side::Left, FootPoint::Heel, target);
-    /// assert!(out.reachable && out.error < 1e-9);
+    /// assert!(out.reachable && out.error_m < 1e-9);
     /// # Ok::<(), dhm::Error>(())
     /// ```
     pub fn solve_in_pelvis(
@@ -103,7 +103,7 @@ impl TwoLinkLegIk {
         target: DVec3,
     ) -> TwoLinkOutcome {
         if !target.is_finite() {
-            return TwoLinkOutcome { reachable: false, error: f64::INFINITY };
+            return TwoLinkOutcome { reachable: false, error_m: f64::INFINITY };
         }
         let leg = LegDofs::of(side);
         let hip = skeleton.offset(Joint::hip(side));
@@ -208,7 +208,7 @@ impl TwoLinkLegIk {
         // Reachability from the achieved error, not from whether a clamp acted: an angle
         // that lies on its limit comes out of the closed form a few ulps beyond it, and the
         // clamp then moves the point by ~1e-16 m.
-        TwoLinkOutcome { reachable: error < self.tolerance, error }
+        TwoLinkOutcome { reachable: error < self.tolerance_m, error_m: error }
     }
 
     /// Hip flexion and abduction turning `hip.w` towards `t`, for the target `v` (both
@@ -234,12 +234,12 @@ impl TwoLinkLegIk {
         }
         let miss = |a: &HipAngles| (hip.reached(a) - v).length();
         let e1 = miss(&first);
-        if e1 < self.tolerance {
+        if e1 < self.tolerance_m {
             return first;
         }
         let second = hip.through(t, ty, -sign * h);
         let e2 = miss(&second);
-        if e2 < self.tolerance || e2 < e1 - self.tolerance {
+        if e2 < self.tolerance_m || e2 < e1 - self.tolerance_m {
             second
         } else {
             first
@@ -350,7 +350,7 @@ impl IkSolver for TwoLinkLegIk {
     /// already reached the target). A result worse than the start (a target the limits
     /// forbid) returns the start pose.
     fn solve(&self, skeleton: &Skeleton, start: &Pose, goal: &IkGoal) -> Result<IkSolution> {
-        check_parameters(self.tolerance, 1)?;
+        check_parameters(self.tolerance_m, 1)?;
         check_inputs(start, goal.target)?;
         let root = start.root_frame();
         let error_of = |p: &Pose| {
@@ -359,10 +359,10 @@ impl IkSolver for TwoLinkLegIk {
                 .length()
         };
         let e0 = error_of(start);
-        if e0 < self.tolerance {
+        if e0 < self.tolerance_m {
             return Ok(IkSolution {
                 pose: *start,
-                outcome: IkOutcome { converged: true, error: e0, iterations: 0 },
+                outcome: IkOutcome { converged: true, error_m: e0, iterations: 0 },
             });
         }
         let target_p = root.inverse().transform_point3(goal.target);
@@ -375,7 +375,11 @@ impl IkSolver for TwoLinkLegIk {
         }
         Ok(IkSolution {
             pose,
-            outcome: IkOutcome { converged: error < self.tolerance, error, iterations: 1 },
+            outcome: IkOutcome {
+                converged: error < self.tolerance_m,
+                error_m: error,
+                iterations: 1,
+            },
         })
     }
 
@@ -387,7 +391,7 @@ impl IkSolver for TwoLinkLegIk {
         goal: &IkGoal,
         tolerance: f64,
     ) -> Result<IkSolution> {
-        TwoLinkLegIk { tolerance }.solve(skeleton, start, goal)
+        TwoLinkLegIk { tolerance_m: tolerance }.solve(skeleton, start, goal)
     }
 }
 
@@ -402,6 +406,6 @@ impl LegIk for TwoLinkLegIk {
         target: DVec3,
     ) -> IkOutcome {
         let out = TwoLinkLegIk::solve_in_pelvis(self, skeleton, pose, side, point, target);
-        IkOutcome { converged: out.reachable, error: out.error, iterations: 1 }
+        IkOutcome { converged: out.reachable, error_m: out.error_m, iterations: 1 }
     }
 }

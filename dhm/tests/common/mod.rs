@@ -31,8 +31,8 @@ pub fn chain(side: Side) -> [Dof; 6] {
 pub fn angle_in(s: &Skeleton, dof: Dof, u: f64, range: Option<(f64, f64)>) -> f64 {
     let l = s.limits(dof);
     let (lo, hi) = match range {
-        Some((a, b)) => (a.to_radians().max(l.min), b.to_radians().min(l.max)),
-        None => (l.min, l.max),
+        Some((a, b)) => (a.to_radians().max(l.min_rad), b.to_radians().min(l.max_rad)),
+        None => (l.min_rad, l.max_rad),
     };
     lo + u * (hi - lo)
 }

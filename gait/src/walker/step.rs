@@ -154,7 +154,7 @@ impl Walker {
     /// The sole of the `side` foot (see [`crate::footing`]).
     fn sole(&self, side: Side) -> Sole {
         let sk = self.body.skeleton();
-        let breadth = FOOT_BREADTH_PER_STATURE * self.body.dimensions().stature;
+        let breadth = FOOT_BREADTH_PER_STATURE * self.body.dimensions().stature_m;
         Sole { length_m: flat_foot_length(sk, side), half_width_m: 0.5 * breadth }
     }
 

@@ -74,7 +74,7 @@ impl Walker {
             });
         let mut state = self.start(surface, path[0], heading, options.first_swing, options)?;
         let mut motion = Motion {
-            frame_time: self.gait.step_duration() / FRAMES_PER_STEP as f64,
+            frame_time_s: self.gait.step_duration() / FRAMES_PER_STEP as f64,
             poses: vec![state.pose],
         };
         let mut footprints =
