@@ -59,7 +59,7 @@ impl Plan {
         z_lo: f64,
         z_hi: f64,
     ) -> Result<Self, PlanError> {
-        let top = z_hi + model.params().head_height;
+        let top = z_hi + model.params().head_height_m;
         let in_level = |z: f64| z >= z_lo && z < top;
         let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
         for p in model.q() {

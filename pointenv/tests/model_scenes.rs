@@ -159,7 +159,7 @@ fn bad_inputs_are_typed_errors() {
     assert!(matches!(b.build(&nan), Err(pointenv::Error::TooFewPoints { points: 0, .. })));
     let walls = PointCloud::from_positions(wall_x(0.0, 5.0, 0.0, 0.0, 2.5, 0.02));
     assert!(matches!(b.build(&walls), Err(pointenv::Error::NoWalkSurface { .. })));
-    let bad = EnvironmentBuilder { voxel_size: -1.0, ..b };
+    let bad = EnvironmentBuilder { voxel_size_m: -1.0, ..b };
     assert!(matches!(
         bad.build(&PointCloud::from_positions(room())),
         Err(pointenv::Error::InvalidParameter { name: "voxel_size", .. })

@@ -73,8 +73,8 @@ fn stair_cases_and_voxel_sizes_stream_to_the_same_model() {
             .expect("scan");
         for voxel in [0.04, 0.05, 0.07] {
             let builder = EnvironmentBuilder {
-                voxel_size: voxel,
-                normal_radius: 1.5 * voxel,
+                voxel_size_m: voxel,
+                normal_radius_m: 1.5 * voxel,
                 ..EnvironmentBuilder::default()
             };
             let m = check_file(&cloud, &format!("stair{k}-{voxel}.ply"), &builder);
@@ -171,7 +171,7 @@ proptest! {
             let i = (next() * pts.len() as f64) as usize;
             pts.insert(i, if k % 2 == 0 { DVec3::NAN } else { DVec3::new(f64::INFINITY, 0.0, 0.0) });
         }
-        let builder = EnvironmentBuilder { voxel_size: size, normal_radius: 1.5 * size, ..EnvironmentBuilder::default() };
+        let builder = EnvironmentBuilder { voxel_size_m: size, normal_radius_m: 1.5 * size, ..EnvironmentBuilder::default() };
         let mut cloud = PointCloud::from_positions(pts);
         let whole = builder.build(&cloud);
         let streamed = builder.build_streamed(&mut cloud, &mut |_| {});

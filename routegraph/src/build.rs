@@ -89,7 +89,7 @@ pub struct GraphParams {
     pub min_passage_m: f64,
     /// Longest strip the scan missed that an edge may bridge between parts of the graph
     /// that are not joined otherwise (m); 0 for none. Default 2.0, the environment
-    /// model's own `bridge_gap`. See [`Edge::over_gap`].
+    /// model's own `bridge_gap_m`. See [`Edge::over_gap`].
     pub max_gap_m: f64,
     /// Steepest slope such a bridging edge may have (rise over run). Default 0.1.
     pub gap_grade: f64,
@@ -122,7 +122,11 @@ impl GraphParams {
     /// The defaults, with foot and body height taken from the environment model's
     /// parameters, so that the graph sees the same obstacles as the model.
     pub fn for_environment(env: &EnvironmentBuilder) -> Self {
-        Self { foot_height_m: env.foot_height, body_height_m: env.head_height, ..Self::default() }
+        Self {
+            foot_height_m: env.foot_height_m,
+            body_height_m: env.head_height_m,
+            ..Self::default()
+        }
     }
 
     /// Horizontal reach of the edges (m).

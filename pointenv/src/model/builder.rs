@@ -36,34 +36,34 @@ use crate::{PointCloud, PointSource};
 #[serde(default)]
 pub struct EnvironmentBuilder {
     /// Voxel side for downsampling Q (m). Default 0.05.
-    pub voxel_size: f64,
+    pub voxel_size_m: f64,
     /// Neighbourhood radius for normals (m); sparse spots widen it up to 4×. Default
     /// 0.075 (the 3 × 3 voxel columns around a point at the default voxel).
-    pub normal_radius: f64,
+    pub normal_radius_m: f64,
     /// A point is a walk-surface candidate when its normal is within this angle of
     /// vertical (degrees). Default 15° (ramps up to about 1:4 with scanner noise).
     pub max_slope_deg: f64,
     /// Largest height difference between neighbouring columns of one region (m): smaller
     /// than any riser, larger than scanner noise. Default 0.03.
-    pub step_tolerance: f64,
+    pub step_tolerance_m: f64,
     /// Largest distance of a point from its region's fitted plane (m): splits a ramp from
     /// the floor at its foot. Default 0.04.
-    pub plane_tolerance: f64,
+    pub plane_tolerance_m: f64,
     /// Gaps in a surface up to this width (m) are bridged: pieces up to half of it apart are
     /// merged, holes up to it wide (the blind spot under a scanner) are filled, through free
     /// space only (never through a wall or over a drop). Default 2.0. Zero disables.
-    pub bridge_gap: f64,
+    pub bridge_gap_m: f64,
     /// Reach of region growing across sparse scan rings (m). Default 0.4.
-    pub sparse_reach: f64,
+    pub sparse_reach_m: f64,
     /// Points less than this above the walk surface under them are relief a foot steps
     /// over (thresholds, risers), not obstacles (m). Default 0.25.
-    pub foot_height: f64,
+    pub foot_height_m: f64,
     /// Points more than this above the walk surface under them are overhead (ceilings),
     /// not obstacles (m). Default 2.0.
-    pub head_height: f64,
+    pub head_height_m: f64,
     /// Regions smaller than this are dropped (m²). Default 0.08 (a narrow stair tread is
     /// about 0.2).
-    pub min_region_area: f64,
+    pub min_region_area_m2: f64,
     /// Regions with fewer points are dropped. Default 12.
     pub min_region_points: usize,
 }
@@ -71,16 +71,16 @@ pub struct EnvironmentBuilder {
 impl Default for EnvironmentBuilder {
     fn default() -> Self {
         Self {
-            voxel_size: 0.05,
-            normal_radius: 0.075,
+            voxel_size_m: 0.05,
+            normal_radius_m: 0.075,
             max_slope_deg: 15.0,
-            step_tolerance: 0.03,
-            plane_tolerance: 0.04,
-            bridge_gap: 2.0,
-            sparse_reach: 0.4,
-            foot_height: 0.25,
-            head_height: 2.0,
-            min_region_area: 0.08,
+            step_tolerance_m: 0.03,
+            plane_tolerance_m: 0.04,
+            bridge_gap_m: 2.0,
+            sparse_reach_m: 0.4,
+            foot_height_m: 0.25,
+            head_height_m: 2.0,
+            min_region_area_m2: 0.08,
             min_region_points: 12,
         }
     }
@@ -122,14 +122,14 @@ impl EnvironmentBuilder {
                 Err(Error::InvalidParameter { name, value, reason: "must be finite and ≥ 0" })
             }
         };
-        positive("voxel_size", self.voxel_size)?;
-        positive("step_tolerance", self.step_tolerance)?;
-        positive("plane_tolerance", self.plane_tolerance)?;
-        positive("head_height", self.head_height)?;
-        non_negative("bridge_gap", self.bridge_gap)?;
-        non_negative("sparse_reach", self.sparse_reach)?;
-        non_negative("foot_height", self.foot_height)?;
-        non_negative("min_region_area", self.min_region_area)?;
+        positive("voxel_size", self.voxel_size_m)?;
+        positive("step_tolerance", self.step_tolerance_m)?;
+        positive("plane_tolerance", self.plane_tolerance_m)?;
+        positive("head_height", self.head_height_m)?;
+        non_negative("bridge_gap", self.bridge_gap_m)?;
+        non_negative("sparse_reach", self.sparse_reach_m)?;
+        non_negative("foot_height", self.foot_height_m)?;
+        non_negative("min_region_area", self.min_region_area_m2)?;
         if !(self.max_slope_deg > 0.0 && self.max_slope_deg < 90.0) {
             return Err(Error::InvalidParameter {
                 name: "max_slope_deg",
@@ -137,17 +137,17 @@ impl EnvironmentBuilder {
                 reason: "must be between 0 and 90 degrees",
             });
         }
-        if !(self.normal_radius >= self.voxel_size) || !self.normal_radius.is_finite() {
+        if !(self.normal_radius_m >= self.voxel_size_m) || !self.normal_radius_m.is_finite() {
             return Err(Error::InvalidParameter {
                 name: "normal_radius",
-                value: self.normal_radius,
+                value: self.normal_radius_m,
                 reason: "must be finite and at least voxel_size",
             });
         }
-        if self.foot_height >= self.head_height {
+        if self.foot_height_m >= self.head_height_m {
             return Err(Error::InvalidParameter {
                 name: "foot_height",
-                value: self.foot_height,
+                value: self.foot_height_m,
                 reason: "must be below head_height",
             });
         }
@@ -186,8 +186,8 @@ impl EnvironmentBuilder {
         }
         let (lo, hi) = bounds(points);
         // A cloud that is already a grid gets voxels around its points, not through them.
-        let phase = lattice::phase(points, self.voxel_size);
-        let grid = VoxelGrid::covering_aligned(lo, hi, self.voxel_size, phase)?;
+        let phase = lattice::phase(points, self.voxel_size_m);
+        let grid = VoxelGrid::covering_aligned(lo, hi, self.voxel_size_m, phase)?;
         let voxels = voxel::downsample(points, &grid);
         drop(finite);
         clock.lap(&mut stats, "voxel");
@@ -220,8 +220,8 @@ impl EnvironmentBuilder {
         if extent.finite < MIN_POINTS as u64 {
             return Err(Error::TooFewPoints { points: extent.finite as usize, needed: MIN_POINTS });
         }
-        let phase = extent.sample.phase(self.voxel_size);
-        let grid = VoxelGrid::covering_aligned(extent.lo, extent.hi, self.voxel_size, phase)?;
+        let phase = extent.sample.phase(self.voxel_size_m);
+        let grid = VoxelGrid::covering_aligned(extent.lo, extent.hi, self.voxel_size_m, phase)?;
         clock.lap(&mut stats, "bounds");
 
         progress("voxel");
@@ -249,7 +249,7 @@ impl EnvironmentBuilder {
         stats.q_points = q.len();
 
         progress("normals");
-        let r = self.normal_radius;
+        let r = self.normal_radius_m;
         let cos_max = self.max_slope_deg.to_radians().cos();
         let field = normals::estimate(&q, &columns, grid.size, r, r * 4.0, cos_max);
         let normals = field.normals;
@@ -262,11 +262,11 @@ impl EnvironmentBuilder {
             normals.par_iter().zip(&field.flat).map(|(n, &f)| n.z >= cos_max || f).collect();
         let layers = Layers::build(&q, &columns, &candidate, 1.5 * grid.size);
         let gp = GrowParams {
-            step_tolerance: self.step_tolerance,
-            plane_tolerance: self.plane_tolerance,
-            sparse_reach: (self.sparse_reach / grid.size).round() as i64,
-            foot_height: self.foot_height,
-            head_height: self.head_height,
+            step_tolerance: self.step_tolerance_m,
+            plane_tolerance: self.plane_tolerance_m,
+            sparse_reach: (self.sparse_reach_m / grid.size).round() as i64,
+            foot_height: self.foot_height_m,
+            head_height: self.head_height_m,
         };
         let (mut grown, mut owner) = grow::grow(&q, &columns, &grid, &layers, &gp);
         // Each round refits the planes, so a floor that took a ramp's foot lets go of more;
@@ -312,7 +312,7 @@ impl EnvironmentBuilder {
             walkable: &walkable,
             point_region: &point_region,
             params: gp,
-            radius: (self.bridge_gap / 2.0 / grid.size).ceil() as i64,
+            radius: (self.bridge_gap_m / 2.0 / grid.size).ceil() as i64,
         };
         // Merge first, then judge: a ceiling's small fragments have no walls of their own
         // to tell them by, but they merge with the ceiling they belong to.
@@ -340,14 +340,14 @@ impl EnvironmentBuilder {
             })
             .collect();
         drop(point_region);
-        bridge::settle_overlaps(&mut footprints, self.step_tolerance, self.foot_height);
+        bridge::settle_overlaps(&mut footprints, self.step_tolerance_m, self.foot_height_m);
         let cell_area = grid.size * grid.size;
         let largest_patch_m2 =
             footprints.iter().map(|(_, f)| f.own.len() as f64 * cell_area).fold(0.0, f64::max);
         let mut kept: Vec<(Grown, Footprint)> = footprints
             .into_iter()
             .filter(|(_, f)| {
-                (f.own.len() + f.filled.len()) as f64 * cell_area >= self.min_region_area
+                (f.own.len() + f.filled.len()) as f64 * cell_area >= self.min_region_area_m2
             })
             .collect();
         if kept.is_empty() {
@@ -393,8 +393,8 @@ impl EnvironmentBuilder {
             &region_of,
             &columns,
             &surface,
-            self.foot_height,
-            self.head_height,
+            self.foot_height_m,
+            self.head_height_m,
         );
         for &i in &obstacles {
             if class[i as usize] == PointClass::Other {

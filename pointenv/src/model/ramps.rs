@@ -127,7 +127,7 @@ fn pieces(model: &EnvironmentModel, contacts: &Contacts) -> Vec<Vec<RegionId>> {
                 continue;
             }
             let Some((pa, pb)) = closest_in_bounds(ra.bounds, rb.bounds) else { continue };
-            if pa.distance(pb) > model.params.bridge_gap {
+            if pa.distance(pb) > model.params.bridge_gap_m {
                 continue;
             }
             let at = (pa + pb) * 0.5;
@@ -344,7 +344,7 @@ fn distant_landing(
     let (s_lo, s_hi) = (quantile(&mut s, 0.0)?, quantile(&mut s, 1.0)?);
     let mid = median(&mut a)?;
     let o = origin.truncate().dot(uphill);
-    let gap = model.params.bridge_gap;
+    let gap = model.params.bridge_gap_m;
     let mut best: Option<(f64, RegionId, f64, DVec2)> = None;
     for (id, r) in model.regions.iter().enumerate() {
         let id = id as RegionId;
@@ -429,7 +429,7 @@ fn far_boundary(
     for ix in x0..=x1 {
         for iy in y0..=y1 {
             for q in &model.q[model.columns.run(ix, iy)] {
-                if q.z < z + p.foot_height || q.z > z + p.head_height {
+                if q.z < z + p.foot_height_m || q.z > z + p.head_height_m {
                     continue;
                 }
                 let (d, a) = (sign * (q.truncate().dot(dir) - s_end), q.truncate().dot(across));

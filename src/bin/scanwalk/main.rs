@@ -150,7 +150,7 @@ enum Command {
 #[derive(clap::Args)]
 struct ReadArgs {
     /// Voxel size of Q (m).
-    #[arg(long, default_value_t = EnvironmentBuilder::default().voxel_size)]
+    #[arg(long, default_value_t = EnvironmentBuilder::default().voxel_size_m)]
     voxel: f64,
     /// Units of the file's coordinates: m, mm, cm, ft or us-ft.
     #[arg(long, default_value = "m")]
@@ -166,7 +166,7 @@ impl ReadArgs {
     }
 
     fn builder(&self) -> EnvironmentBuilder {
-        EnvironmentBuilder { voxel_size: self.voxel, ..EnvironmentBuilder::default() }
+        EnvironmentBuilder { voxel_size_m: self.voxel, ..EnvironmentBuilder::default() }
     }
 }
 
