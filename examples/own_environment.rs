@@ -283,7 +283,7 @@ impl BuildingFeatures for StepsBuilding {
 
 /// A route cost of the tool's own: the adult's, counting how often the search asks it.
 pub struct CountingCost {
-    inner: routegraph::Profile,
+    inner: routegraph::RouteProfile,
     /// Edges costed so far.
     pub calls: Arc<AtomicUsize>,
 }
@@ -292,7 +292,7 @@ impl CountingCost {
     /// The adult's cost, and the counter of its calls.
     pub fn adult() -> (CountingCost, Arc<AtomicUsize>) {
         let calls = Arc::new(AtomicUsize::new(0));
-        (CountingCost { inner: routegraph::Profile::adult(), calls: calls.clone() }, calls)
+        (CountingCost { inner: routegraph::RouteProfile::adult(), calls: calls.clone() }, calls)
     }
 }
 
@@ -352,6 +352,9 @@ impl IkSolver for CountingIk {
     }
 }
 
+/// The rule of [`StepCount`]'s finding: a tool names its own rules.
+pub const STEP_COUNT_RULE: &str = "tool/step count";
+
 /// A criterion of the tool's own: how many steps the walk took, as an information finding.
 pub struct StepCount;
 
@@ -364,7 +367,7 @@ impl Criterion for StepCount {
         let Some(walk) = ctx.walk else { return };
         let at = walk.steps.last().map_or(ctx.to, |s| s.heel_strike);
         out.push(Finding::info(
-            "tool/step count",
+            STEP_COUNT_RULE,
             "the tool's own criterion",
             walk.steps.len() as f64,
             "steps",

@@ -97,7 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 2. The body and its walker.
     let body = Body::new(stature, sex, None)?;
     let walker = Walker::with_bundled(body, speed)?;
-    let p = walker.profile();
+    let p = walker.gait();
     println!(
         "walker: {stature:.2} m {sex:?}, {speed:?}: step {:.2} m, {:.2} s a step, {:.2} m/s",
         p.step_length(),
@@ -131,7 +131,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "wrote {} ({} frames at {:.1} fps) and {}",
         bvh_path.display(),
         walk.motion.poses.len(),
-        1.0 / walk.motion.frame_time,
+        1.0 / walk.motion.frame_time_s,
         json_path.display()
     );
     println!("{}", serde_json::to_string(&summary.seconds)?);

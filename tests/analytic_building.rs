@@ -9,13 +9,13 @@
 #[path = "../examples/own_environment.rs"]
 mod own_environment;
 
-use own_environment::{evaluate, StepsBuilding};
-use scanwalk::accessibility::Severity;
+use own_environment::{evaluate, StepsBuilding, STEP_COUNT_RULE};
+use scanwalk::accessibility::{rule_ids, Severity};
 use scanwalk::dhm::{Body, Sex};
 use scanwalk::gait::{Speed, WalkOptions, Walker};
 use scanwalk::glam::{DVec2, DVec3};
 use scanwalk::pointenv::WalkSurface;
-use scanwalk::routegraph::{plan_route, GraphParams, PlanOptions, Profile, RouteGraph};
+use scanwalk::routegraph::{plan_route, GraphParams, PlanOptions, RouteGraph, RouteProfile};
 
 /// The risers of the walking test (m): within every rule set.
 const RISER: f64 = 0.17;
@@ -37,7 +37,7 @@ fn a_tools_own_building_is_routed_and_walked_through_the_public_traits() {
             &graph,
             start.extend(0.0),
             goal,
-            &Profile::adult(),
+            &RouteProfile::adult(),
             &PlanOptions::default(),
         )
         .unwrap_or_else(|e| panic!("from {start}: {e}"));
@@ -48,18 +48,26 @@ fn a_tools_own_building_is_routed_and_walked_through_the_public_traits() {
         assert!(walk.reached, "from {start}: {:?}", walk.stop);
         // No step turns more than θ_turn^max, and the first ones barely turn: the goal
         // lies ahead (routegraph's geometry tests hold S^0 to that from any start).
-        let max_turn = WalkOptions::default().max_turn;
-        assert!(walk.max_turn <= max_turn + 1e-9, "from {start}: turn {}", walk.max_turn);
+        let max_turn_rad = WalkOptions::default().max_turn_rad;
+        assert!(
+            walk.max_turn_rad <= max_turn_rad + 1e-9,
+            "from {start}: turn {}",
+            walk.max_turn_rad
+        );
         for s in walk.steps.iter().take(3) {
-            assert!(s.turn.abs() < 20f64.to_radians(), "from {start}: first steps turn {}", s.turn);
+            assert!(
+                s.turn_rad.abs() < 20f64.to_radians(),
+                "from {start}: first steps turn {}",
+                s.turn_rad
+            );
         }
         // About the straight way's length (the steps and the start's offset across add a
         // little).
         let straight = start.distance(goal.truncate());
         assert!(
-            walk.path_length <= straight * 1.12,
+            walk.path_length_m <= straight * 1.12,
             "from {start}: {} m for {straight} m",
-            walk.path_length
+            walk.path_length_m
         );
         // Every heel on the tool's own surface.
         for s in &walk.steps {
@@ -82,12 +90,11 @@ fn a_tools_own_building_is_evaluated_with_its_own_cost_solver_and_criterion() {
         assert!(run.cost_calls > 0, "the tool's route cost was not asked");
         assert!(run.ik_calls > 0, "the tool's IK solver was not asked");
         // The tool's criterion, with the walk's step count.
-        let own: Vec<_> = e.findings_of("tool/step count").collect();
+        let own: Vec<_> = e.findings_of(STEP_COUNT_RULE).collect();
         assert_eq!(own.len(), 1, "{:?}", e.findings);
         assert_eq!(own[0].measured, e.steps.expect("steps") as f64);
         // The stair, known only from the tool's BuildingFeatures, is audited.
-        let risers: Vec<_> =
-            e.findings.iter().filter(|f| f.rule.contains("504.2 riser height")).collect();
+        let risers: Vec<_> = e.findings_of(rule_ids::ada2010::RISER_HEIGHT).collect();
         if too_high {
             assert!(
                 risers.iter().any(

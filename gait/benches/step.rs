@@ -50,7 +50,7 @@ fn bench(c: &mut Criterion) {
         let state = steady(&walker, surface, &opts);
         let ahead = state.pose.root_position + DVec3::new(3.0, 0.0, 0.0);
         let left = {
-            let a = state.heading + 30f64.to_radians();
+            let a = state.heading_rad + 30f64.to_radians();
             state.pose.root_position + 3.0 * DVec3::new(a.cos(), a.sin(), 0.0)
         };
         let mut g = c.benchmark_group(format!("step/{name}"));
@@ -107,7 +107,7 @@ fn bench(c: &mut Criterion) {
         ),
     ];
     let adult_opts =
-        WalkOptions { max_step_height: 0.285, comfortable_riser_m: 0.285, ..opts.clone() };
+        WalkOptions { max_step_height_m: 0.285, comfortable_riser_m: 0.285, ..opts.clone() };
     for (name, surface, from, to, heading) in cases {
         let opts = if name.starts_with("steep") { adult_opts.clone() } else { opts.clone() };
         // walk until the next step is a stair step (or 4 steps on the flat)

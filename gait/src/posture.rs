@@ -45,7 +45,7 @@ pub const FINISH_RADIUS: f64 = 0.02;
 /// so the heel, not the toes, lands).
 pub fn method_solver(tolerance: f64) -> CcdIk {
     CcdIk {
-        tolerance,
+        tolerance_m: tolerance,
         hip_symmetry: true,
         anchor: Anchor::OppositeFoot(FootPoint::ToeTip),
         include_ankle: false,
@@ -104,8 +104,8 @@ pub struct TargetPosture {
     /// F_t.
     pub pose: Pose,
     /// Distance from the swing heel of F_t to x_ht, m.
-    pub error: f64,
-    /// `error` < d_h.
+    pub error_m: f64,
+    /// `error_m` < d_h.
     pub converged: bool,
     /// CCD sweeps used (all solves).
     pub iterations: u32,
@@ -165,7 +165,10 @@ pub(crate) fn target_posture(
         ] {
             let l = skeleton.limits(dof);
             let q = pose.angle(dof);
-            let narrowed = JointLimits { min: (q - half).max(l.min), max: (q + half).min(l.max) };
+            let narrowed = JointLimits {
+                min_rad: (q - half).max(l.min_rad),
+                max_rad: (q + half).min(l.max_rad),
+            };
             if narrowed.is_valid() {
                 skeleton.set_limits(dof, narrowed)?;
             }
@@ -196,7 +199,7 @@ pub(crate) fn target_posture(
         }
     }
     let (pose, error) = best;
-    Ok(TargetPosture { pose, error, converged: error < ik.tolerance, iterations })
+    Ok(TargetPosture { pose, error_m: error, converged: error < ik.tolerance, iterations })
 }
 
 /// Stance-knee changes B3 tries, in order, when the swing leg alone misses, degrees: both

@@ -2,6 +2,7 @@
 //! serde summary.
 
 use std::collections::BTreeMap;
+use std::fmt;
 
 use dhm::{Motion, Pose, Side};
 use glam::DVec3;
@@ -41,22 +42,22 @@ pub struct WalkState {
     /// The leg that swings next.
     pub swing: Side,
     /// The walking direction v′, radians left of +X.
-    pub heading: f64,
+    pub heading_rad: f64,
     /// Where the stance heel (of the next step) touches the ground.
     pub stance_heel: DVec3,
     /// Steps taken so far.
     pub steps: usize,
     /// Pitch of the ground under the stance foot along the heading, radians (uphill
     /// positive; 0 on the level and on grades under [`LEVEL_GRADE`](crate::stairs::LEVEL_GRADE)).
-    pub stance_slope: f64,
+    pub stance_slope_rad: f64,
     /// Pitch of the ground under the swing foot where it stands (the last step's stance
-    /// foot), radians, as `stance_slope`.
+    /// foot), radians, as `stance_slope_rad`.
     #[serde(default)]
-    pub swing_slope: f64,
+    pub swing_slope_rad: f64,
     /// Height the last step put the stance heel above the one before, m (a riser climbed,
     /// negative descended; 0 on the level and at the start).
     #[serde(default)]
-    pub last_rise: f64,
+    pub last_rise_m: f64,
 }
 
 /// One step taken.
@@ -76,9 +77,9 @@ pub struct Step {
     /// [`MostPoints`](crate::MostPoints)).
     pub bridged: bool,
     /// θ_turn, radians, left positive.
-    pub turn: f64,
+    pub turn_rad: f64,
     /// The step length w used, m.
-    pub stride: f64,
+    pub stride_m: f64,
     /// Time per stage, s.
     pub timings: StageTimings,
     /// The step went up or down a riser.
@@ -86,9 +87,9 @@ pub struct Step {
     /// The swing toe tip's smallest height above the ground under it over the swing
     /// (φ ≥ 0.25, after toe-off, to the frame before heel strike), m: over the nosings on a
     /// stair step, over the floor otherwise.
-    pub toe_clearance: f64,
+    pub toe_clearance_m: f64,
     /// Pitch of the ground at the landing along the heading, radians (0: level).
-    pub landing_slope: f64,
+    pub landing_slope_rad: f64,
 }
 
 /// Why a walk ended without reaching its goal.
@@ -115,7 +116,7 @@ pub enum StopReason {
         /// The closest the heel came, m.
         error: f64,
     },
-    /// A riser higher than the profile's step height (`max_step_height`) is in the way.
+    /// A riser higher than the profile's step height (`max_step_height_m`) is in the way.
     StepTooHigh {
         /// Index of the step that could not be taken.
         step: usize,
@@ -133,6 +134,79 @@ pub enum StopReason {
         /// The pelvis position, m.
         position: DVec3,
     },
+}
+
+impl StopReason {
+    /// Index of the step that could not be taken; `None` for [`StopReason::StepLimit`].
+    pub fn step(&self) -> Option<usize> {
+        match *self {
+            StopReason::NoFoothold { step, .. }
+            | StopReason::Unreachable { step, .. }
+            | StopReason::StepTooHigh { step, .. } => Some(step),
+            StopReason::StepLimit { .. } => None,
+        }
+    }
+
+    /// The pelvis position where the walk stopped, m; `None` for
+    /// [`StopReason::StepTooHigh`], which records the riser's edge instead.
+    pub fn position(&self) -> Option<DVec3> {
+        match *self {
+            StopReason::NoFoothold { position, .. }
+            | StopReason::Unreachable { position, .. }
+            | StopReason::StepLimit { position, .. } => Some(position),
+            StopReason::StepTooHigh { .. } => None,
+        }
+    }
+
+    /// Where the walk stopped, m: the riser's edge for [`StopReason::StepTooHigh`], the
+    /// pelvis otherwise.
+    pub fn at(&self) -> DVec3 {
+        match *self {
+            StopReason::StepTooHigh { at, .. } => at,
+            StopReason::NoFoothold { position, .. }
+            | StopReason::Unreachable { position, .. }
+            | StopReason::StepLimit { position, .. } => position,
+        }
+    }
+
+    /// The kind, as serialized (`kind`): `no_foothold`, `unreachable`, `step_too_high` or
+    /// `step_limit`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            StopReason::NoFoothold { .. } => "no_foothold",
+            StopReason::Unreachable { .. } => "unreachable",
+            StopReason::StepTooHigh { .. } => "step_too_high",
+            StopReason::StepLimit { .. } => "step_limit",
+        }
+    }
+}
+
+impl fmt::Display for StopReason {
+    /// One line for people, e.g. `a riser of 190 mm is above the 180 mm limit before step
+    /// 4 (edge at (2.00, 0.50, 0.19))`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let p = self.at();
+        let at = format!("({:.2}, {:.2}, {:.2})", p.x, p.y, p.z);
+        match *self {
+            StopReason::NoFoothold { step, .. } => {
+                write!(f, "no foothold to land on for step {step} (pelvis at {at})")
+            }
+            StopReason::Unreachable { step, error, .. } => write!(
+                f,
+                "the heel cannot reach a foothold for step {step}, {:.0} mm short (pelvis at {at})",
+                error * 1000.0
+            ),
+            StopReason::StepTooHigh { step, riser_m, limit_m, .. } => write!(
+                f,
+                "a riser of {:.0} mm is above the {:.0} mm limit before step {step} (edge at {at})",
+                riser_m.abs() * 1000.0,
+                limit_m * 1000.0
+            ),
+            StopReason::StepLimit { steps, .. } => {
+                write!(f, "the step limit was reached after {steps} steps (pelvis at {at})")
+            }
+        }
+    }
 }
 
 /// What a step call produced.
@@ -165,14 +239,14 @@ pub struct StepRecord {
     /// The foothold was on a bridged blind spot of the scan.
     pub bridged: bool,
     /// θ_turn, radians.
-    pub turn: f64,
+    pub turn_rad: f64,
     /// Step length w used, m.
-    pub stride: f64,
+    pub stride_m: f64,
     /// Time per stage, s.
     pub timings: StageTimings,
     /// The step went up or down a riser.
     pub stair: Option<StairStep>,
-    /// The swing toe's smallest clearance over the ground (see [`Step::toe_clearance`]), m.
+    /// The swing toe's smallest clearance over the ground (see [`Step::toe_clearance_m`]), m.
     pub toe_clearance_m: f64,
 }
 
@@ -190,11 +264,11 @@ pub struct Walk {
     /// Why the walk stopped short, if it did.
     pub stop: Option<StopReason>,
     /// The largest |θ_turn| of the walk, radians.
-    pub max_turn: f64,
+    pub max_turn_rad: f64,
     /// Horizontal length of the pelvis path, sampled at every heel strike, m.
-    pub path_length: f64,
+    pub path_length_m: f64,
     /// Simulated walking time, s.
-    pub walk_time: f64,
+    pub walk_time_s: f64,
     /// Time per stage, summed over the steps, s.
     pub timings: StageTimings,
     /// Total time generating steps, s.
@@ -274,15 +348,40 @@ impl Walk {
                 .iter()
                 .map(|f| FootprintSummary { position: f.position.to_array(), side: f.side })
                 .collect(),
-            max_turn_deg: self.max_turn.to_degrees(),
-            path_length_m: self.path_length,
-            walk_time_s: self.walk_time,
+            max_turn_deg: self.max_turn_rad.to_degrees(),
+            path_length_m: self.path_length_m,
+            walk_time_s: self.walk_time_s,
             seconds,
             stop: self.stop,
             speed: self.speed,
             stair_steps: self.steps.iter().filter(|s| s.stair.is_some()).count(),
             min_toe_clearance_m: self.min_toe_clearance_stair(),
             min_toe_clearance_level_m: self.min_toe_clearance_level(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stop_reason_tells_its_step_place_and_kind() {
+        let at = DVec3::new(2.0, 0.5, 0.19);
+        let high = StopReason::StepTooHigh { step: 4, riser_m: 0.19, at, limit_m: 0.18 };
+        assert_eq!(
+            (high.step(), high.position(), high.at(), high.code()),
+            (Some(4), None, at, "step_too_high")
+        );
+        assert_eq!(
+            high.to_string(),
+            "a riser of 190 mm is above the 180 mm limit before step 4 (edge at (2.00, 0.50, 0.19))"
+        );
+        let limit = StopReason::StepLimit { steps: 30, position: at };
+        assert_eq!((limit.step(), limit.position(), limit.code()), (None, Some(at), "step_limit"));
+        for stop in [high, limit] {
+            let json = serde_json::to_value(stop).unwrap();
+            assert_eq!(json["kind"], stop.code());
         }
     }
 }

@@ -79,7 +79,7 @@ impl Walker {
         }
         let turn = self
             .wanted_turn(state, reach_target, options)
-            .clamp(-options.max_turn, options.max_turn);
+            .clamp(-options.max_turn_rad, options.max_turn_rad);
         self.foothold_turning(surface, foothold, state, turn, scale, options)
     }
 
@@ -114,19 +114,19 @@ impl Walker {
         options: &WalkOptions,
         join: bool,
     ) -> Result<FootholdSearch> {
-        if !(turn.abs() <= options.max_turn + 1e-12) {
+        if !(turn.abs() <= options.max_turn_rad + 1e-12) {
             return Err(Error::InvalidOption { field: "turn", value: turn });
         }
         let sk = self.body.skeleton();
         let x_hs = leg_points_of(sk, &state.pose, state.swing).heel;
-        let heading = state.heading + turn;
+        let heading = state.heading_rad + turn;
         let v = DVec2::new(heading.cos(), heading.sin());
         let stance_z = state.stance_heel.z;
-        let d = self.profile.landing(state.swing);
+        let d = self.gait.landing(state.swing);
         let (fwd, left) = match options.probe {
             ProbeRule::SwingHeel => {
-                let rel = x_hs.truncate() + self.profile.stride() * scale * v
-                    - state.stance_heel.truncate();
+                let rel =
+                    x_hs.truncate() + self.gait.stride() * scale * v - state.stance_heel.truncate();
                 (rel.dot(v), rel.dot(v.perp()))
             }
             ProbeRule::StanceRelative => (d.x * scale, d.y),
@@ -137,11 +137,11 @@ impl Walker {
         let mut search = FootholdSearch {
             turn,
             heading,
-            stride: self.profile.stride() * scale,
+            stride: self.gait.stride() * scale,
             probe: FootholdProbe {
                 point: at(fwd).extend(stance_z),
-                radius: options.foothold_radius,
-                half_height: options.max_step_height,
+                radius_m: options.foothold_radius_m,
+                half_height_m: options.max_step_height_m,
             },
             hit: None,
             stair: None,
@@ -159,7 +159,7 @@ impl Walker {
             // Beside the stance heel, moved back if the next riser up is nearer on this
             // foot's line (a scanned tread's edge is ragged across the stair). Only the
             // forefoot's half is searched: behind it, going down, lies the nosing above.
-            let reach_up = options.max_step_height + RISER_MIN;
+            let reach_up = options.max_step_height_m + RISER_MIN;
             let from = at(0.0).extend(stance_z);
             let edge = terrain::first_higher(surface, from, v, 0.5 * foot, foot, reach_up);
             let heel = toe_clear_of(0.0, (edge < foot).then_some(edge), foot);
@@ -186,36 +186,37 @@ impl Walker {
             (line + start * v).extend(stance_z),
             v,
             reach - start,
-            options.max_step_height,
+            options.max_step_height_m,
         );
         profile.shift(start);
         profile.drop_notches(MIN_TREAD);
         if riser_in_reach(&profile, fwd, foot).is_some() {
             let r = profile.risers[0];
-            if r.rise().abs() > options.max_step_height {
+            if r.rise().abs() > options.max_step_height_m {
                 search.blocked = Some(BlockedRiser {
                     riser_m: r.rise(),
-                    at: at(r.distance).extend(r.from.max(r.to)),
+                    at: at(r.distance_m).extend(r.from_z_m.max(r.to_z_m)),
                 });
                 return Ok(search);
             }
             // The next riser: edges closer than a tread can be are a ragged scanned nosing.
-            let next = profile.risers.iter().skip(1).find(|n| n.distance - r.distance >= MIN_TREAD);
-            let depth = next.map(|n| n.distance - r.distance);
+            let next =
+                profile.risers.iter().skip(1).find(|n| n.distance_m - r.distance_m >= MIN_TREAD);
+            let depth = next.map(|n| n.distance_m - r.distance_m);
             let next_up = next.filter(|n| n.rise() > 0.0).map(|n| {
-                let from = (line + r.distance * v).extend(n.from);
+                let from = (line + r.distance_m * v).extend(n.from_z_m);
                 // the highest surface within the riser plus the step threshold above the tread
-                let (reach, depth) = (n.rise() + RISER_MIN, n.distance - r.distance);
-                r.distance + terrain::first_higher(surface, from, v, 0.0, depth, reach)
+                let (reach, depth) = (n.rise() + RISER_MIN, n.distance_m - r.distance_m);
+                r.distance_m + terrain::first_higher(surface, from, v, 0.0, depth, reach)
             });
-            let onto = toe_clear_of(heel_on_tread(r.distance, depth, foot, fwd), next_up, foot);
-            let before = r.distance - foot - HEEL_MARGIN;
+            let onto = toe_clear_of(heel_on_tread(r.distance_m, depth, foot, fwd), next_up, foot);
+            let before = r.distance_m - foot - HEEL_MARGIN;
             let onto_ok = onto <= d.x * REACH_SLACK;
             let approach = before >= MIN_APPROACH_STEP
                 && (!onto_ok || (before - fwd).abs() < (onto - fwd).abs());
             if !approach {
                 search.stride = (at(onto) - x_hs.truncate()).length();
-                let (z, rise) = (r.to, r.rise());
+                let (z, rise) = (r.to_z_m, r.rise());
                 let t = self.tread_foothold(
                     surface,
                     foothold,
@@ -230,12 +231,12 @@ impl Walker {
                 return Ok(t);
             }
             search.probe.point = at(before).extend(stance_z);
-            search.stride = self.profile.stride() * before / d.x.max(1e-9);
+            search.stride = self.gait.stride() * before / d.x.max(1e-9);
         } else {
             // slopes: shorter steps on steep grades (see `slope_step_scale`)
             let g = level_or(terrain::grade(surface, at(fwd).extend(stance_z), v))
                 .abs()
-                .max(state.stance_slope.tan().abs());
+                .max(state.stance_slope_rad.tan().abs());
             let k = slope_step_scale(g);
             if k < 1.0 {
                 search.probe.point = at(fwd * k).extend(stance_z);
@@ -251,8 +252,8 @@ impl Walker {
             // the height between the feet.)
             let rise = h.target.z - swing_toe.z;
             let level = search.landing_grade.abs() <= LEVEL_GRADE
-                && state.stance_slope.tan().abs() <= LEVEL_GRADE
-                && state.swing_slope.tan().abs() <= LEVEL_GRADE;
+                && state.stance_slope_rad.tan().abs() <= LEVEL_GRADE
+                && state.swing_slope_rad.tan().abs() <= LEVEL_GRADE;
             if level && rise.abs() > STAIR_RISE && (h.target.z - stance_z).abs() < STAIR_RISE {
                 search.stair = Some(StairStep { rise, tread_depth: None, join: false });
             }
@@ -272,13 +273,13 @@ impl Walker {
     ) -> FootholdSearch {
         let sk = self.body.skeleton();
         let x_hs = leg_points_of(sk, &state.pose, state.swing).heel;
-        let heading = state.heading + turn;
+        let heading = state.heading_rad + turn;
         let v = DVec2::from_angle(heading);
-        let beside = state.stance_heel.truncate() + self.profile.landing(state.swing).y * v.perp();
+        let beside = state.stance_heel.truncate() + self.gait.landing(state.swing).y * v.perp();
         let probe = FootholdProbe {
             point: beside.extend(state.stance_heel.z),
-            radius: self.profile.stride().min(0.1),
-            half_height: RISER_MIN,
+            radius_m: self.gait.stride().min(0.1),
+            half_height_m: RISER_MIN,
         };
         FootholdSearch {
             turn,
@@ -316,8 +317,8 @@ impl Walker {
         let mid = heel + 0.5 * foot * v;
         search.probe = FootholdProbe {
             point: mid.extend(tread_z),
-            radius: search.probe.radius.min(0.45 * 2.0 * half_depth),
-            half_height: (0.45 * rise.abs()).clamp(0.015, search.probe.half_height),
+            radius_m: search.probe.radius_m.min(0.45 * 2.0 * half_depth),
+            half_height_m: (0.45 * rise.abs()).clamp(0.015, search.probe.half_height_m),
         };
         search.stair = Some(StairStep { rise, tread_depth: depth, join });
         // A heel overhanging the nosing behind (a going shorter than the foot, going up:
@@ -345,11 +346,11 @@ impl Walker {
         state: &WalkState,
         options: &WalkOptions,
     ) -> Ahead {
-        let dir = DVec2::from_angle(state.heading);
+        let dir = DVec2::from_angle(state.heading_rad);
         let foot = flat_foot_length(self.body.skeleton(), state.swing);
         let origin = state.stance_heel + (0.5 * foot * dir).extend(0.0);
-        let reach = self.profile.landing(state.swing).x * REACH_SLACK;
-        crate::stairs::flight_ahead(surface, origin, dir, reach, options.max_step_height)
+        let reach = self.gait.landing(state.swing).x * REACH_SLACK;
+        crate::stairs::flight_ahead(surface, origin, dir, reach, options.max_step_height_m)
     }
 
     /// The turn toward `reach_target` before clamping to θ_turn^max (radians, + left),
@@ -366,9 +367,12 @@ impl Walker {
             SteerFrom::Pelvis => state.pose.root_position,
         };
         let to_target = (reach_target - origin).truncate();
-        let desired =
-            if to_target.length() > 1e-9 { to_target.y.atan2(to_target.x) } else { state.heading };
-        wrap(desired - state.heading)
+        let desired = if to_target.length() > 1e-9 {
+            to_target.y.atan2(to_target.x)
+        } else {
+            state.heading_rad
+        };
+        wrap(desired - state.heading_rad)
     }
 }
 
@@ -378,7 +382,7 @@ impl Walker {
 pub(super) fn riser_between_feet(state: &WalkState, swing_toe: DVec3) -> f64 {
     let run = (state.stance_heel - swing_toe).truncate().length();
     let dz = (state.stance_heel.z - swing_toe.z).abs();
-    let grade = state.stance_slope.tan().abs().max(state.swing_slope.tan().abs());
+    let grade = state.stance_slope_rad.tan().abs().max(state.swing_slope_rad.tan().abs());
     (dz - grade * run).max(0.0)
 }
 

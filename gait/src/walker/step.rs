@@ -12,6 +12,7 @@ use super::{
     BlockedRiser, FootholdSearch, StageTimings, Step, StepOutcome, StopReason, WalkOptions,
     WalkState, Walker,
 };
+use crate::body_gait::FRAMES_PER_STEP;
 use crate::curves::{step_curves, StepInput};
 use crate::error::{Error, Result};
 use crate::foothold::Foothold;
@@ -20,14 +21,13 @@ use crate::kinematics::{flat_foot_length, leg_points_of, toe_contact_on_slope, S
 use crate::motion::step_frames;
 use crate::posture::{target_posture, PostureHints, PostureIk, TargetPosture};
 use crate::posture::{STAIR_KNEE_SLACK, STAIR_STANCE_KNEE_STEPS};
-use crate::profile::FRAMES_PER_STEP;
 use crate::stair_posture::stair_posture;
 use crate::stairs::{clearance, swing_ground, Ahead, STAIR_RISE};
 
 /// One way [`Walker::step`] tries to put the swing foot down.
 #[derive(Debug, Clone, Copy)]
 enum Try {
-    /// A stride of this fraction of the profile's step length.
+    /// A stride of this fraction of the gait's step length.
     Stride(f64),
     /// Beside the stance heel on the stance foot's tread (step-to).
     Join,
@@ -96,7 +96,7 @@ impl Walker {
         let stance = swing.opposite();
         let heel = state.stance_heel;
         let yaw = leg_points_of(sk, &state.pose, stance).yaw();
-        let slope = state.stance_slope;
+        let slope = state.stance_slope_rad;
         let toe = toe_contact_on_slope(sk, stance, heel, yaw, slope);
         let contact = StanceContact { slope, ..StanceContact::new(heel, toe) };
         let target = search.hit.map_or(search.probe.point, |h| h.target);
@@ -108,11 +108,11 @@ impl Walker {
             },
             None => PostureHints { min_pitch: search.landing_grade.atan(), ..PostureHints::LEVEL },
         };
-        let key = self.profile.keyframe(swing, FRAMES_PER_STEP);
+        let key = self.gait.keyframe(swing, FRAMES_PER_STEP);
         // Over a riser the pelvis height is set first and the legs solved in closed form
         // (module `stair_posture`); the CCD search stays as the fallback.
         let direct = search.stair.and_then(|_| {
-            let (leg, tol) = (&*self.leg_solver, options.heel_tolerance);
+            let (leg, tol) = (&*self.leg_solver, options.heel_tolerance_m);
             stair_posture(
                 sk,
                 leg,
@@ -133,7 +133,7 @@ impl Walker {
         let ik = PostureIk {
             solver: &*self.posture_solver,
             leg: &*self.leg_solver,
-            tolerance: options.heel_tolerance,
+            tolerance: options.heel_tolerance_m,
         };
         let posture = target_posture(
             sk,
@@ -154,8 +154,8 @@ impl Walker {
     /// The sole of the `side` foot (see [`crate::footing`]).
     fn sole(&self, side: Side) -> Sole {
         let sk = self.body.skeleton();
-        let breadth = FOOT_BREADTH_PER_STATURE * self.body.dimensions().stature;
-        Sole { length: flat_foot_length(sk, side), half_width: 0.5 * breadth }
+        let breadth = FOOT_BREADTH_PER_STATURE * self.body.dimensions().stature_m;
+        Sole { length_m: flat_foot_length(sk, side), half_width_m: 0.5 * breadth }
     }
 
     /// One step (B2–B5) toward `reach_target` (B1 is the caller's: see
@@ -188,8 +188,8 @@ impl Walker {
         // overshooting the corner: on a switchback landing a full stride lands off it.
         let wanted = if square.is_some() { 0.0 } else { wanted_turn.abs() };
         let shortest = options.step_scales.iter().copied().fold(f64::INFINITY, f64::min);
-        let corner_cap = if wanted > options.max_turn {
-            (options.max_turn / wanted).max(shortest)
+        let corner_cap = if wanted > options.max_turn_rad {
+            (options.max_turn_rad / wanted).max(shortest)
         } else {
             f64::INFINITY
         };
@@ -202,8 +202,8 @@ impl Walker {
         // The turn toward the reach target (squared to the flight) first; where no step
         // length of it finds ground (a landing that turns, winders, a narrow stair's open
         // side), half that turn, then straight on: the next step turns the rest.
-        let toward = wanted_turn.clamp(-options.max_turn, options.max_turn);
-        let turn = square.map_or(toward, |t| t.clamp(-options.max_turn, options.max_turn));
+        let toward = wanted_turn.clamp(-options.max_turn_rad, options.max_turn_rad);
+        let turn = square.map_or(toward, |t| t.clamp(-options.max_turn_rad, options.max_turn_rad));
         let mut turns = vec![turn];
         if turn.abs() > FALLBACK_TURN_MIN {
             turns.extend([0.5 * turn, 0.0]);
@@ -288,7 +288,7 @@ impl Walker {
                 step: state.steps,
                 riser_m: b.riser_m,
                 at: b.at,
-                limit_m: options.max_step_height,
+                limit_m: options.max_step_height_m,
             }));
         }
         Ok(StepOutcome::Stopped(match unreachable {
@@ -337,7 +337,7 @@ impl Walker {
         // Never straight back down the riser just climbed (or up the one just descended): a
         // turn that finds the tread behind is no way on. (A heel strike a few centimetres
         // off its tread's height, a forefoot landing, is no riser climbed.)
-        let (dz, last) = (hit.target.z - state.stance_heel.z, state.last_rise);
+        let (dz, last) = (hit.target.z - state.stance_heel.z, state.last_rise_m);
         if dz * last < 0.0 && dz.abs() > STAIR_RISE && last.abs() > 0.5 * dz.abs() {
             return Ok(Attempt::NoHit(probe));
         }
@@ -345,9 +345,9 @@ impl Walker {
         let sole = self.sole(state.swing);
         let rise = search.stair.map_or(0.0, |s| s.rise);
         let footing = Footing {
-            target_z: hit.target.z,
-            rise,
-            max_step: options.max_step_height,
+            target_z_m: hit.target.z,
+            rise_m: rise,
+            max_step_m: options.max_step_height_m,
             grade: search.landing_grade,
             overhang: overhang || rise < 0.0,
         };
@@ -403,7 +403,7 @@ impl Walker {
         }
         timings.b3 += t.elapsed().as_secs_f64();
         if !posture.converged {
-            return Ok(Attempt::Unreachable(probe, hit.target, posture.error));
+            return Ok(Attempt::Unreachable(probe, hit.target, posture.error_m));
         }
         let (frames, toe_clearance) = self.swing(
             surface,
@@ -424,12 +424,12 @@ impl Walker {
             heel_target: hit.target,
             region: hit.region,
             bridged: hit.bridged,
-            turn: search.turn,
-            stride: search.stride,
+            turn_rad: search.turn,
+            stride_m: search.stride,
             timings: *timings,
             stair: search.stair,
-            toe_clearance,
-            landing_slope: search.landing_grade.atan(),
+            toe_clearance_m: toe_clearance,
+            landing_slope_rad: search.landing_grade.atan(),
         })))
     }
 
@@ -473,11 +473,11 @@ impl Walker {
             let t = Instant::now();
             let input = StepInput {
                 skeleton: sk,
-                profile: &self.profile,
+                gait: &self.gait,
                 swing: sw,
                 start: &state.pose,
                 target,
-                heading: state.heading,
+                heading: state.heading_rad,
                 turn: search.turn,
                 contact,
                 target_floor,
@@ -487,7 +487,7 @@ impl Walker {
             let curves = step_curves(&input)?;
             timings.b4 += t.elapsed().as_secs_f64();
             let t = Instant::now();
-            let frames = step_frames(sk, &self.profile, sw, &curves, &*self.leg_solver);
+            let frames = step_frames(sk, &self.gait, sw, &curves, &*self.leg_solver);
             let exact = ground.is_some();
             let (from, to) = if exact { STAIR_CLEARANCE_FRAMES } else { LEVEL_CLEARANCE_FRAMES };
             let toes =
@@ -496,7 +496,7 @@ impl Walker {
                     [(i, p.toe_tip), (i, p.toe_joint)]
                 });
             let floor = |i: usize| curves.swing_floor[i];
-            let c = clearance(surface, toes, exact, options.max_step_height, floor);
+            let c = clearance(surface, toes, exact, options.max_step_height_m, floor);
             timings.b5 += t.elapsed().as_secs_f64();
             let short = 0.5 * options.stair_clearance_m - c;
             match ground.as_mut() {
@@ -515,12 +515,12 @@ impl Walker {
         WalkState {
             pose,
             swing: state.swing.opposite(),
-            heading: state.heading + step.turn,
+            heading_rad: state.heading_rad + step.turn_rad,
             stance_heel: step.heel_strike,
             steps: state.steps + 1,
-            stance_slope: step.landing_slope,
-            swing_slope: state.stance_slope,
-            last_rise: step.heel_strike.z - state.stance_heel.z,
+            stance_slope_rad: step.landing_slope_rad,
+            swing_slope_rad: state.stance_slope_rad,
+            last_rise_m: step.heel_strike.z - state.stance_heel.z,
         }
     }
 }

@@ -12,9 +12,9 @@ use super::{
     Footprint, Resample, StageTimings, StepOutcome, StepRecord, StopReason, Walk, WalkOptions,
     Walker,
 };
+use crate::body_gait::FRAMES_PER_STEP;
 use crate::error::{Error, Result};
 use crate::foothold::{Foothold, MostPoints};
-use crate::profile::FRAMES_PER_STEP;
 
 impl Walker {
     /// Walks along `trajectory` (S^0, points on the walk surfaces) with the method's
@@ -54,7 +54,7 @@ impl Walker {
         if let Some((index, p)) = trajectory.iter().enumerate().find(|(_, p)| !p.is_finite()) {
             return Err(Error::NonFiniteTrajectory { index, point: *p });
         }
-        let step_length = self.profile.step_length();
+        let step_length = self.gait.step_length();
         let spacing = match options.resample {
             Resample::Auto => Some(step_length),
             Resample::Spacing(s) => Some(s),
@@ -63,7 +63,7 @@ impl Walker {
         let path = resample(trajectory, spacing);
         let n = path.len();
         let goal = path[n - 1];
-        let tolerance = options.goal_tolerance.unwrap_or(step_length);
+        let tolerance = options.goal_tolerance_m.unwrap_or(step_length);
         let length: f64 = path.windows(2).map(|w| (w[1] - w[0]).length()).sum();
         let max_steps =
             options.max_steps.unwrap_or(((3.0 * length / step_length).ceil() as usize) + 20);
@@ -74,7 +74,7 @@ impl Walker {
             });
         let mut state = self.start(surface, path[0], heading, options.first_swing, options)?;
         let mut motion = Motion {
-            frame_time: self.profile.step_duration() / FRAMES_PER_STEP as f64,
+            frame_time_s: self.gait.step_duration() / FRAMES_PER_STEP as f64,
             poses: vec![state.pose],
         };
         let mut footprints =
@@ -82,8 +82,8 @@ impl Walker {
         let mut steps = Vec::new();
         let mut timings = StageTimings::default();
         let mut step_seconds = 0.0;
-        let mut max_turn: f64 = 0.0;
-        let mut path_length = 0.0;
+        let mut max_turn_rad: f64 = 0.0;
+        let mut path_length_m = 0.0;
         let mut k = 0;
         let pass_radius = step_length / 2.0;
         let mut stop = None;
@@ -114,8 +114,8 @@ impl Walker {
             match outcome {
                 StepOutcome::Stepped(step) => {
                     let next = self.advance(&state, &step);
-                    path_length += (next.pose.root_position - pelvis).truncate().length();
-                    max_turn = max_turn.max(step.turn.abs());
+                    path_length_m += (next.pose.root_position - pelvis).truncate().length();
+                    max_turn_rad = max_turn_rad.max(step.turn_rad.abs());
                     timings.add(&step.timings);
                     footprints.push(Footprint { position: step.heel_strike, side: step.side });
                     steps.push(StepRecord {
@@ -123,11 +123,11 @@ impl Walker {
                         heel_strike: step.heel_strike,
                         heel_target: step.heel_target,
                         bridged: step.bridged,
-                        turn: step.turn,
-                        stride: step.stride,
+                        turn_rad: step.turn_rad,
+                        stride_m: step.stride_m,
                         timings: step.timings,
                         stair: step.stair,
-                        toe_clearance_m: step.toe_clearance,
+                        toe_clearance_m: step.toe_clearance_m,
                     });
                     motion.poses.extend_from_slice(&step.frames);
                     state = next;
@@ -138,19 +138,19 @@ impl Walker {
                 }
             }
         }
-        let walk_time = steps.len() as f64 * self.profile.step_duration();
+        let walk_time_s = steps.len() as f64 * self.gait.step_duration();
         Ok(Walk {
             motion,
             steps,
             footprints,
             reached,
             stop,
-            max_turn,
-            path_length,
-            walk_time,
+            max_turn_rad,
+            path_length_m,
+            walk_time_s,
             timings,
             step_seconds,
-            speed: self.profile.speed(),
+            speed: self.gait.speed(),
         })
     }
 }

@@ -23,7 +23,7 @@ use scanwalk::pointenv::io::{
 };
 use scanwalk::pointenv::{synth, EnvironmentBuilder, EnvironmentModel, PointClass, PointCloud};
 use scanwalk::report::ModelSummary;
-use scanwalk::routegraph::{self, plan_route, PlanOptions, Profile, RouteSummary};
+use scanwalk::routegraph::{self, plan_route, PlanOptions, RouteProfile, RouteSummary};
 use scanwalk::scenario::{places_beside, resolve_place, truth_path, Building, Progress};
 
 #[derive(Parser)]
@@ -150,7 +150,7 @@ enum Command {
 #[derive(clap::Args)]
 struct ReadArgs {
     /// Voxel size of Q (m).
-    #[arg(long, default_value_t = EnvironmentBuilder::default().voxel_size)]
+    #[arg(long, default_value_t = EnvironmentBuilder::default().voxel_size_m)]
     voxel: f64,
     /// Units of the file's coordinates: m, mm, cm, ft or us-ft.
     #[arg(long, default_value = "m")]
@@ -166,7 +166,7 @@ impl ReadArgs {
     }
 
     fn builder(&self) -> EnvironmentBuilder {
-        EnvironmentBuilder { voxel_size: self.voxel, ..EnvironmentBuilder::default() }
+        EnvironmentBuilder { voxel_size_m: self.voxel, ..EnvironmentBuilder::default() }
     }
 }
 
@@ -455,7 +455,7 @@ fn model(input: &CloudArgs, ply: Option<&Path>, json: bool) -> Result<()> {
 }
 
 fn route(trip: &TripArgs, profile: &str, json: bool, svg: Option<&Path>) -> Result<()> {
-    let cost = Profile::preset(profile)
+    let cost = RouteProfile::preset(profile)
         .ok_or_else(|| format!("unknown profile `{profile}` (use adult or wheelchair)"))?;
     let (start, goal) = trip.endpoints()?;
     let Building { model, graph, mut seconds, .. } = load(&trip.input.cloud, &trip.input.read)?;
