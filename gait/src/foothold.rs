@@ -76,7 +76,7 @@ pub trait Foothold {
 /// }
 ///
 /// let rule = MostPoints::default();
-/// let probe = |x| FootholdProbe { point: DVec3::new(x, 0.0, 0.0), radius: 0.1, half_height: 0.2 };
+/// let probe = |x| FootholdProbe { point: DVec3::new(x, 0.0, 0.0), radius_m: 0.1, half_height_m: 0.2 };
 /// assert!(rule.find(&HalfFloor, &probe(0.5)).is_some());
 /// assert!(rule.find(&HalfFloor, &probe(1.5)).is_none());
 /// ```
