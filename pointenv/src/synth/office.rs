@@ -732,6 +732,16 @@ fn atrium_places(b: &mut Builder, spec: &OfficeSpec, plan: &Plan) {
     b.station("west_strip", west_strip);
 }
 
+/// Landing `k` of the long ramp (between lanes `k` and `k + 1`, from `min` to `max` at height
+/// `z`): its place and station at its middle, and its truth.
+fn ramp_landing(b: &mut Builder, k: u32, min: [f64; 2], max: [f64; 2], z: f64) -> LandingTruth {
+    let name = format!("ramp_landing_{k}");
+    let c = [(min[0] + max[0]) / 2.0, (min[1] + max[1]) / 2.0, z];
+    b.place(&name, c);
+    b.station(&name, c);
+    LandingTruth { name, z, min, max, polygon: Vec::new() }
+}
+
 /// The long ramp's runs, landings and parapets, with its places and stations.
 fn long_ramp(b: &mut Builder, spec: &OfficeSpec, plan: &Plan, r: &RampPlan) -> RampTruth {
     let h = spec.storey_height_m;
@@ -775,17 +785,7 @@ fn long_ramp(b: &mut Builder, spec: &OfficeSpec, plan: &Plan, r: &RampPlan) -> R
                     v3(r.x_le1, y0 - PARAPET_T, 0.0),
                     v3(r.block_end, y1n, kz + RAMP_PARAPET_H),
                 );
-                let name = format!("ramp_landing_{k}");
-                let c = [(r.x_run1 + r.x_le1) / 2.0, (y0 + y1n) / 2.0, kz];
-                b.place(&name, c);
-                b.station(&name, c);
-                landings.push(LandingTruth {
-                    name,
-                    z: kz,
-                    min: [r.x_run1, y0],
-                    max: [r.x_le1, y1n],
-                    polygon: Vec::new(),
-                });
+                landings.push(ramp_landing(b, k, [r.x_run1, y0], [r.x_le1, y1n], kz));
             }
         } else {
             // West end: the parapet south of lane k, and the landing of lanes k, k+1
@@ -799,17 +799,7 @@ fn long_ramp(b: &mut Builder, spec: &OfficeSpec, plan: &Plan, r: &RampPlan) -> R
                 let y1n = r.lane(k + 1).1;
                 b.push(SolidKind::Landing, v3(r.x_lw0, y0, 0.0), v3(r.x_run0, y1n, kz));
                 b.push(SolidKind::Guard, v3(xb0, y0, 0.0), v3(r.x_lw0, y1n, kz + RAMP_PARAPET_H));
-                let name = format!("ramp_landing_{k}");
-                let c = [(r.x_lw0 + r.x_run0) / 2.0, (y0 + y1n) / 2.0, kz];
-                b.place(&name, c);
-                b.station(&name, c);
-                landings.push(LandingTruth {
-                    name,
-                    z: kz,
-                    min: [r.x_lw0, y0],
-                    max: [r.x_run0, y1n],
-                    polygon: Vec::new(),
-                });
+                landings.push(ramp_landing(b, k, [r.x_lw0, y0], [r.x_run0, y1n], kz));
             } else {
                 b.push(SolidKind::Landing, v3(xb0, y0, 0.0), v3(r.x_run0, y1, h));
             }
