@@ -126,12 +126,12 @@ impl StepsBuilding {
 
 impl WalkSurface for StepsBuilding {
     fn regions_in_cylinder(&self, cyl: &Cylinder) -> Vec<RegionHit> {
-        if !(cyl.radius.is_finite() && cyl.centre.is_finite()) {
+        if !(cyl.radius_m.is_finite() && cyl.centre.is_finite()) {
             return Vec::new();
         }
         // Counts of the building's own samples inside, as the contract asks.
         let mut hits: Vec<RegionHit> = Vec::new();
-        for (region, p) in self.lattice_near(cyl.centre, cyl.radius, SAMPLE) {
+        for (region, p) in self.lattice_near(cyl.centre, cyl.radius_m, SAMPLE) {
             if p.z < cyl.z_min || p.z > cyl.z_max {
                 continue;
             }

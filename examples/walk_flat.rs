@@ -115,7 +115,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         summary.path_length_m,
         summary.walk_time_s,
         summary.max_turn_deg,
-        1e3 * walk.step_seconds / summary.steps.max(1) as f64
+        1e3 * walk.step_time_s / summary.steps.max(1) as f64
     );
     if let Some(stop) = &summary.stop {
         println!("stopped: {stop:?}");

@@ -24,6 +24,8 @@ const RISER: f64 = 0.17;
 fn a_tools_own_building_is_routed_and_walked_through_the_public_traits() {
     let env = StepsBuilding::new(RISER);
     let graph = RouteGraph::build(&env, &GraphParams::default()).expect("graph");
+    // One connected building: one component (no sliver of nodes along the wall counted).
+    assert_eq!(graph.components().len(), 1, "{:?}", graph.components());
     let walker = Walker::with_bundled(Body::new(1.70, Sex::Male, None).expect("body"), Speed::Free)
         .expect("walker");
     let platform_z = 3.0 * RISER;

@@ -65,7 +65,7 @@ fn up_and_down(s: &PlanSurface, offset: f64, what: &str) {
         let what = format!("{what} {dir}");
         let walk = walker.walk(s, &path, options).unwrap();
         assert!(walk.reached, "{what}: {:?} after {} steps", walk.stop, walk.steps.len());
-        let risers = walk.steps.iter().filter(|st| st.stair.is_some_and(|x| x.rise != 0.0));
+        let risers = walk.steps.iter().filter(|st| st.stair.is_some_and(|x| x.rise_m != 0.0));
         assert!(risers.count() >= 3, "{what}: too few stair steps");
         check_steps(s, walker, &walk, options, &what);
     }

@@ -18,7 +18,7 @@
 //!     .collect();
 //! let p = LocalPlane::fit(&samples).unwrap();
 //! assert!((p.a - 1.0).abs() < 1e-9 && (p.gradient.x - 0.01).abs() < 1e-9);
-//! assert!(p.rms < 1e-9);
+//! assert!(p.rms_m < 1e-9);
 //! ```
 
 use glam::{DMat3, DVec2, DVec3};
@@ -44,13 +44,13 @@ pub struct LocalPlane {
     pub gradient: DVec2,
     /// Root mean square of the residuals of the kept samples, with the three fitted
     /// parameters' degrees of freedom taken out (m).
-    pub rms: f64,
+    pub rms_m: f64,
     /// Samples kept in the second fit.
     pub kept: usize,
     /// Samples left out as outliers.
     pub trimmed: usize,
     /// Standard error of `a` (m): `rms · sqrt((XᵀX)⁻¹₀₀)`.
-    pub se_a: f64,
+    pub se_a_m: f64,
     /// Standard errors of the two gradient components.
     pub se_gradient: DVec2,
 }
@@ -65,7 +65,7 @@ impl LocalPlane {
     /// approximated as diagonal there, which holds near the samples' centroid and errs on
     /// the large side away from it only by the omitted correlation).
     pub fn se_at(&self, uv: DVec2) -> f64 {
-        (self.se_a.powi(2)
+        (self.se_a_m.powi(2)
             + (self.se_gradient.x * uv.x).powi(2)
             + (self.se_gradient.y * uv.y).powi(2))
         .sqrt()
@@ -83,7 +83,7 @@ impl LocalPlane {
         if !(robust > 0.0) {
             return Some(first);
         }
-        let cut = TRIM_SIGMAS * robust.max(first.rms * 0.5);
+        let cut = TRIM_SIGMAS * robust.max(first.rms_m * 0.5);
         let kept: Vec<(DVec2, f64)> =
             finite.iter().copied().filter(|&(uv, z)| (z - first.z_at(uv)).abs() <= cut).collect();
         if kept.len() == finite.len() {
@@ -128,10 +128,10 @@ fn solve(s: &[(DVec2, f64)]) -> Option<LocalPlane> {
     Some(LocalPlane {
         a,
         gradient,
-        rms,
+        rms_m: rms,
         kept: s.len(),
         trimmed: 0,
-        se_a: diag(0),
+        se_a_m: diag(0),
         se_gradient: DVec2::new(diag(1), diag(2)),
     })
 }
@@ -158,8 +158,8 @@ mod tests {
         let mut covered = 0;
         for seed in 0..200 {
             let p = LocalPlane::fit(&floor(0.004, seed, 0.02)).unwrap();
-            assert!((p.rms - 0.004).abs() < 0.0012, "{}", p.rms);
-            if (p.a - 0.5).abs() <= 2.0 * p.se_a {
+            assert!((p.rms_m - 0.004).abs() < 0.0012, "{}", p.rms_m);
+            if (p.a - 0.5).abs() <= 2.0 * p.se_a_m {
                 covered += 1;
             }
         }
@@ -175,7 +175,7 @@ mod tests {
         }
         let p = LocalPlane::fit(&s).unwrap();
         assert_eq!(p.trimmed, 4);
-        assert!((p.a - 0.5).abs() < 0.002 && p.rms < 0.003, "{p:?}");
+        assert!((p.a - 0.5).abs() < 0.002 && p.rms_m < 0.003, "{p:?}");
     }
 
     #[test]

@@ -15,13 +15,13 @@ use crate::model::{Ramp, Region, Stair};
 /// Index of a walk-surface region W_k.
 pub type RegionId = u32;
 
-/// A vertical cylinder: a disk of `radius` around `centre.xy`, from `z_min` to `z_max`.
+/// A vertical cylinder: a disk of `radius_m` around `centre.xy`, from `z_min` to `z_max`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Cylinder {
     /// Axis position (only x and y are used).
     pub centre: DVec2,
     /// Radius (m).
-    pub radius: f64,
+    pub radius_m: f64,
     /// Bottom height (m).
     pub z_min: f64,
     /// Top height (m).
@@ -33,7 +33,7 @@ impl Cylinder {
     pub fn around(centre: DVec3, radius: f64, half_height: f64) -> Self {
         Self {
             centre: centre.truncate(),
-            radius,
+            radius_m: radius,
             z_min: centre.z - half_height,
             z_max: centre.z + half_height,
         }
@@ -43,7 +43,7 @@ impl Cylinder {
     pub fn contains(&self, p: DVec3) -> bool {
         p.z >= self.z_min
             && p.z <= self.z_max
-            && p.truncate().distance_squared(self.centre) <= self.radius * self.radius
+            && p.truncate().distance_squared(self.centre) <= self.radius_m * self.radius_m
     }
 }
 

@@ -197,6 +197,8 @@ enum Sampled {
     /// The node, and the lattice position it was sampled at.
     Node(Node, DVec2),
     Covered,
+    /// Clearance below `min_passage_m`: no edge could leave it, so it is no node.
+    Cramped,
     Off,
 }
 
@@ -258,6 +260,7 @@ impl RouteGraph {
                     lattice.push(xy);
                 }
                 Sampled::Covered => stats.covered += 1,
+                Sampled::Cramped => stats.cramped += 1,
                 Sampled::Off => stats.off_surface += 1,
             }
         }
@@ -375,6 +378,11 @@ where
     let mut at = DVec3::new(xy.x, xy.y, own.z);
     let mut bridged = own.bridged;
     let mut radius = clearance(at, p.max_radius_m);
+    if radius < p.min_passage_m {
+        // Against a wall or in a gap no one passes: an isolated node would count as a part
+        // of the building of its own and catch starts and goals that snap to it.
+        return Sampled::Cramped;
+    }
     if centre && radius < p.wide_m && radius >= p.min_passage_m {
         // Move up the clearance: along its gradient (away from the nearest obstacle), to
         // where the other side starts to close in, within the lattice cell. The clearance

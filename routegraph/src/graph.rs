@@ -187,6 +187,11 @@ pub struct GraphStats {
     pub samples: usize,
     /// Samples dropped because another surface lies less than body height above them.
     pub covered: usize,
+    /// Samples dropped because they have less clearance than
+    /// [`min_passage_m`](crate::GraphParams::min_passage_m) (against a wall): no edge could
+    /// leave them.
+    #[serde(default)]
+    pub cramped: usize,
     /// Samples dropped as off every surface, or not finite.
     pub off_surface: usize,
     /// Nodes.
@@ -274,7 +279,7 @@ impl RouteGraph {
         let p = node.position;
         Some(Cylinder {
             centre: p.truncate(),
-            radius: node.radius_m,
+            radius_m: node.radius_m,
             z_min: p.z - self.params.max_step_m - self.params.height_tolerance_m,
             z_max: p.z + self.params.body_height_m,
         })

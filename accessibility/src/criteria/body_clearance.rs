@@ -19,7 +19,7 @@ pub struct Capsule {
     /// The other end (m).
     pub b: DVec3,
     /// Radius (m).
-    pub radius: f64,
+    pub radius_m: f64,
 }
 
 /// Stature the capsule radii below are given for (m); they scale with stature.
@@ -42,7 +42,7 @@ const FOOT_R: f64 = 0.04;
 pub fn capsules(body: &Body, world: &WorldTransforms) -> [Capsule; 15] {
     let s = body.dimensions().stature_m / REFERENCE_STATURE_M;
     let p = |j: Joint| world.position(j);
-    let cap = |name, a, b, r: f64| Capsule { name, a, b, radius: r * s };
+    let cap = |name, a, b, r: f64| Capsule { name, a, b, radius_m: r * s };
     let side = |sd: Side| {
         let (sh, el, wr, hip, kn, an) = match sd {
             Side::Right => (
@@ -145,11 +145,11 @@ pub fn min_body_clearance(
         sk.forward_kinematics(pose, &mut world);
         for cap in capsules(body, &world) {
             let h = (cap.a - root).truncate().length().max((cap.b - root).truncate().length());
-            if c - h - cap.radius >= search_radius_m {
+            if c - h - cap.radius_m >= search_radius_m {
                 continue;
             }
-            let d = ctx.model.segment_clearance(cap.a, cap.b, search_radius_m + cap.radius);
-            let clear = d - cap.radius;
+            let d = ctx.model.segment_clearance(cap.a, cap.b, search_radius_m + cap.radius_m);
+            let clear = d - cap.radius_m;
             if best.is_none_or(|b| clear < b.0) {
                 best = Some((clear, (cap.a + cap.b) * 0.5, cap.name));
             }

@@ -246,8 +246,8 @@ fn strip_of(v: f64) -> usize {
 
 fn step_fit(cols: &[(f64, f64, f64)], b: &LocalPlane, a: &LocalPlane) -> StepFit {
     let offset_m = a.a - b.a;
-    let uncertainty_m = combine(&[a.se_a, b.se_a, HEIGHT_RESOLUTION_M]);
-    let rms_m = ((a.rms.powi(2) + b.rms.powi(2)) / 2.0).sqrt();
+    let uncertainty_m = combine(&[a.se_a_m, b.se_a_m, HEIGHT_RESOLUTION_M]);
+    let rms_m = ((a.rms_m.powi(2) + b.rms_m.powi(2)) / 2.0).sqrt();
     // Per strip: each side's plane at the strip's centre line on the edge, corrected by
     // the mean residual of the side's columns in that strip.
     let mut sums = [[(0.0f64, 0usize); 2]; STRIPS];
@@ -261,7 +261,7 @@ fn step_fit(cols: &[(f64, f64, f64)], b: &LocalPlane, a: &LocalPlane) -> StepFit
         };
         let r = z - p.z_at(DVec2::new(u, v));
         // Outliers trimmed by the fit stay out of the strips too.
-        if r.abs() > pointenv::fit::TRIM_SIGMAS * p.rms.max(1e-6) * 1.5 {
+        if r.abs() > pointenv::fit::TRIM_SIGMAS * p.rms_m.max(1e-6) * 1.5 {
             continue;
         }
         let s = &mut sums[strip_of(v)][side];
@@ -284,8 +284,8 @@ fn step_fit(cols: &[(f64, f64, f64)], b: &LocalPlane, a: &LocalPlane) -> StepFit
         // A strip's offset has about STRIPS times the variance of the whole.
         let u_strip = combine(&[
             uncertainty_m * (STRIPS as f64).sqrt(),
-            a.rms / (na as f64).sqrt(),
-            b.rms / (nb as f64).sqrt(),
+            a.rms_m / (na as f64).sqrt(),
+            b.rms_m / (nb as f64).sqrt(),
         ]);
         // Chosen: a strip may differ by its own expanded uncertainty plus a quarter of the
         // offset (a slightly skewed edge); more is an uneven patch, not a level change.
@@ -350,9 +350,9 @@ fn ridge_fit(
     }
     let height_m = pts.iter().map(|c| c.2).sum::<f64>() / pts.len() as f64;
     let floor = if b.a >= a.a { b } else { a };
-    let rms = ((a.rms.powi(2) + b.rms.powi(2)) / 2.0).sqrt();
+    let rms = ((a.rms_m.powi(2) + b.rms_m.powi(2)) / 2.0).sqrt();
     let uncertainty_m =
-        combine(&[rms / (pts.len() as f64).sqrt(), floor.se_a, HEIGHT_RESOLUTION_M]);
+        combine(&[rms / (pts.len() as f64).sqrt(), floor.se_a_m, HEIGHT_RESOLUTION_M]);
     // Across: the core's mean per strip, and the width of the columns standing out.
     let mut strip = [(0.0f64, 0usize); STRIPS];
     let mut vs = (f64::INFINITY, f64::NEG_INFINITY);

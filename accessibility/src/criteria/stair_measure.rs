@@ -30,7 +30,7 @@ pub struct SurfaceHeight {
     /// Mean of the kept columns' heights.
     pub z: f64,
     /// Their standard deviation over the square root of their number.
-    pub se: f64,
+    pub se_m: f64,
     /// Columns kept.
     pub columns: usize,
 }
@@ -81,7 +81,7 @@ pub fn surface_height<E: SurfaceEvidence + ?Sized>(
     } else {
         0.0
     };
-    Some(SurfaceHeight { z: mean, se: (var / n).sqrt(), columns: kept.len() })
+    Some(SurfaceHeight { z: mean, se_m: (var / n).sqrt(), columns: kept.len() })
 }
 
 /// Riser `i` of stair `s` measured on the scan: the surface above its nosing less the one

@@ -76,7 +76,7 @@ pub fn flight_of_stair(model: &dyn Environment, s: &Stair) -> Flight {
                 Some((above, below)) => Measured {
                     value_m: above.z - below.z,
                     at,
-                    uncertainty_m: combine(&[floor, above.se, below.se]),
+                    uncertainty_m: combine(&[floor, above.se_m, below.se_m]),
                 },
                 None => {
                     let ahead =

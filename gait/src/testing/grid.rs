@@ -50,10 +50,10 @@ impl WalkSurface for GridFloor {
         let s = self.spacing_m;
         let mut n = 0usize;
         let mut sum = DVec2::ZERO;
-        for i in lattice_span(c.centre.x, c.radius, s) {
-            for j in lattice_span(c.centre.y, c.radius, s) {
+        for i in lattice_span(c.centre.x, c.radius_m, s) {
+            for j in lattice_span(c.centre.y, c.radius_m, s) {
                 let p = DVec2::new(i as f64 * s, j as f64 * s);
-                if p.distance_squared(c.centre) <= c.radius * c.radius && self.has_point(p) {
+                if p.distance_squared(c.centre) <= c.radius_m * c.radius_m && self.has_point(p) {
                     n += 1;
                     sum += p;
                 }

@@ -157,21 +157,21 @@ fn region_hits(acc: Vec<(usize, DVec3)>) -> Vec<RegionHit> {
 
 impl WalkSurface for ProfileSurface {
     fn regions_in_cylinder(&self, c: &Cylinder) -> Vec<RegionHit> {
-        if !(c.centre.is_finite() && c.radius.is_finite()) {
+        if !(c.centre.is_finite() && c.radius_m.is_finite()) {
             return vec![];
         }
         let s = self.spacing_m;
         let mut acc: Vec<(usize, DVec3)> = vec![(0, DVec3::ZERO); self.pieces.len()];
-        for i in lattice_span(c.centre.x, c.radius, s) {
+        for i in lattice_span(c.centre.x, c.radius_m, s) {
             let x = i as f64 * s;
             let Some((k, piece)) = self.piece_at(x) else { continue };
             let z = piece.z_at(x);
             if z < c.z_min || z > c.z_max {
                 continue;
             }
-            for j in lattice_span(c.centre.y, c.radius, s) {
+            for j in lattice_span(c.centre.y, c.radius_m, s) {
                 let p = DVec2::new(x, j as f64 * s);
-                if p.distance_squared(c.centre) <= c.radius * c.radius && self.inside(p) {
+                if p.distance_squared(c.centre) <= c.radius_m * c.radius_m && self.inside(p) {
                     acc[k].0 += 1;
                     acc[k].1 += p.extend(z);
                 }

@@ -270,15 +270,15 @@ fn square_exit(c: DVec2, d: DVec2, w: f64) -> DVec2 {
 
 impl WalkSurface for PlanSurface {
     fn regions_in_cylinder(&self, c: &Cylinder) -> Vec<RegionHit> {
-        if !(c.centre.is_finite() && c.radius.is_finite()) {
+        if !(c.centre.is_finite() && c.radius_m.is_finite()) {
             return vec![];
         }
         let s = self.spacing_m;
         let mut acc: Vec<(usize, DVec3)> = vec![(0, DVec3::ZERO); self.treads.len()];
-        for i in lattice_span(c.centre.x, c.radius, s) {
-            for j in lattice_span(c.centre.y, c.radius, s) {
+        for i in lattice_span(c.centre.x, c.radius_m, s) {
+            for j in lattice_span(c.centre.y, c.radius_m, s) {
                 let p = DVec2::new(i as f64 * s, j as f64 * s);
-                if p.distance_squared(c.centre) > c.radius * c.radius {
+                if p.distance_squared(c.centre) > c.radius_m * c.radius_m {
                     continue;
                 }
                 for (k, t) in self.treads.iter().enumerate() {

@@ -114,7 +114,7 @@ pub enum StopReason {
         /// The last foothold tried, m.
         target: DVec3,
         /// The closest the heel came, m.
-        error: f64,
+        error_m: f64,
     },
     /// A riser higher than the profile's step height (`max_step_height_m`) is in the way.
     StepTooHigh {
@@ -191,10 +191,10 @@ impl fmt::Display for StopReason {
             StopReason::NoFoothold { step, .. } => {
                 write!(f, "no foothold to land on for step {step} (pelvis at {at})")
             }
-            StopReason::Unreachable { step, error, .. } => write!(
+            StopReason::Unreachable { step, error_m, .. } => write!(
                 f,
                 "the heel cannot reach a foothold for step {step}, {:.0} mm short (pelvis at {at})",
-                error * 1000.0
+                error_m * 1000.0
             ),
             StopReason::StepTooHigh { step, riser_m, limit_m, .. } => write!(
                 f,
@@ -272,7 +272,7 @@ pub struct Walk {
     /// Time per stage, summed over the steps, s.
     pub timings: StageTimings,
     /// Total time generating steps, s.
-    pub step_seconds: f64,
+    pub step_time_s: f64,
     /// The speed class walked at.
     pub speed: Speed,
 }
@@ -336,7 +336,7 @@ impl Walk {
     pub fn summary(&self) -> WalkSummary {
         let t = &self.timings;
         let seconds =
-            [("b2", t.b2), ("b3", t.b3), ("b4", t.b4), ("b5", t.b5), ("steps", self.step_seconds)]
+            [("b2", t.b2), ("b3", t.b3), ("b4", t.b4), ("b5", t.b5), ("steps", self.step_time_s)]
                 .into_iter()
                 .map(|(k, v)| (k.to_string(), v))
                 .collect();

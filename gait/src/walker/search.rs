@@ -20,11 +20,11 @@ use crate::terrain::{self, RISER_MIN};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FootholdSearch {
     /// θ_turn, radians, left positive, within ±θ_turn^max.
-    pub turn: f64,
+    pub turn_rad: f64,
     /// The new walking direction, radians.
-    pub heading: f64,
+    pub heading_rad: f64,
     /// The step length w used (the swing heel's travel), m.
-    pub stride: f64,
+    pub stride_m: f64,
     /// The probe: p_f = w·v + x_hs, at the stance surface's height.
     pub probe: FootholdProbe,
     /// The foothold, if any.
@@ -42,10 +42,10 @@ pub struct FootholdSearch {
 pub struct StairStep {
     /// Height of the landing tread above the tread the swing foot leaves (the riser the
     /// step crosses), m (negative down).
-    pub rise: f64,
+    pub rise_m: f64,
     /// Depth of the landing tread along the heading, m (`None`: a landing or floor deeper
     /// than the scan).
-    pub tread_depth: Option<f64>,
+    pub tread_depth_m: Option<f64>,
     /// A step-to step: the swing foot joins the stance foot on its tread.
     pub join: bool,
 }
@@ -135,9 +135,9 @@ impl Walker {
         let at = |f: f64| line + f * v;
         let foot = flat_foot_length(sk, state.swing);
         let mut search = FootholdSearch {
-            turn,
-            heading,
-            stride: self.gait.stride() * scale,
+            turn_rad: turn,
+            heading_rad: heading,
+            stride_m: self.gait.stride() * scale,
             probe: FootholdProbe {
                 point: at(fwd).extend(stance_z),
                 radius_m: options.foothold_radius_m,
@@ -163,7 +163,7 @@ impl Walker {
             let from = at(0.0).extend(stance_z);
             let edge = terrain::first_higher(surface, from, v, 0.5 * foot, foot, reach_up);
             let heel = toe_clear_of(0.0, (edge < foot).then_some(edge), foot);
-            search.stride = (at(heel) - x_hs.truncate()).length();
+            search.stride_m = (at(heel) - x_hs.truncate()).length();
             let j = self.tread_foothold(
                 surface,
                 foothold,
@@ -215,7 +215,7 @@ impl Walker {
             let approach = before >= MIN_APPROACH_STEP
                 && (!onto_ok || (before - fwd).abs() < (onto - fwd).abs());
             if !approach {
-                search.stride = (at(onto) - x_hs.truncate()).length();
+                search.stride_m = (at(onto) - x_hs.truncate()).length();
                 let (z, rise) = (r.to_z_m, r.rise());
                 let t = self.tread_foothold(
                     surface,
@@ -231,7 +231,7 @@ impl Walker {
                 return Ok(t);
             }
             search.probe.point = at(before).extend(stance_z);
-            search.stride = self.gait.stride() * before / d.x.max(1e-9);
+            search.stride_m = self.gait.stride() * before / d.x.max(1e-9);
         } else {
             // slopes: shorter steps on steep grades (see `slope_step_scale`)
             let g = level_or(terrain::grade(surface, at(fwd).extend(stance_z), v))
@@ -240,7 +240,7 @@ impl Walker {
             let k = slope_step_scale(g);
             if k < 1.0 {
                 search.probe.point = at(fwd * k).extend(stance_z);
-                search.stride *= k;
+                search.stride_m *= k;
             }
         }
         search.hit = foothold.find(surface, &search.probe);
@@ -255,7 +255,7 @@ impl Walker {
                 && state.stance_slope_rad.tan().abs() <= LEVEL_GRADE
                 && state.swing_slope_rad.tan().abs() <= LEVEL_GRADE;
             if level && rise.abs() > STAIR_RISE && (h.target.z - stance_z).abs() < STAIR_RISE {
-                search.stair = Some(StairStep { rise, tread_depth: None, join: false });
+                search.stair = Some(StairStep { rise_m: rise, tread_depth_m: None, join: false });
             }
         }
         Ok(search)
@@ -282,9 +282,9 @@ impl Walker {
             half_height_m: RISER_MIN,
         };
         FootholdSearch {
-            turn,
-            heading,
-            stride: (beside - x_hs.truncate()).length(),
+            turn_rad: turn,
+            heading_rad: heading,
+            stride_m: (beside - x_hs.truncate()).length(),
             probe,
             hit: foothold.find(surface, &probe),
             stair: None,
@@ -313,14 +313,14 @@ impl Walker {
         // C_F is centred under the foot's middle, not its heel: the heel lands near a tread's
         // edge (or overhangs it going up a short going), where a cylinder at the heel would
         // hold half as many of the tread's points, and a scanned tread has few to spare.
-        let v = DVec2::new(search.heading.cos(), search.heading.sin());
+        let v = DVec2::new(search.heading_rad.cos(), search.heading_rad.sin());
         let mid = heel + 0.5 * foot * v;
         search.probe = FootholdProbe {
             point: mid.extend(tread_z),
             radius_m: search.probe.radius_m.min(0.45 * 2.0 * half_depth),
             half_height_m: (0.45 * rise.abs()).clamp(0.015, search.probe.half_height_m),
         };
-        search.stair = Some(StairStep { rise, tread_depth: depth, join });
+        search.stair = Some(StairStep { rise_m: rise, tread_depth_m: depth, join });
         // A heel overhanging the nosing behind (a going shorter than the foot, going up:
         // see `stairs::toe_clear_of`) stands at the height of the tread under the midfoot.
         search.hit = foothold.find(surface, &search.probe).map(|mut h| {

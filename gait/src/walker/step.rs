@@ -117,8 +117,8 @@ impl Walker {
                 sk,
                 leg,
                 key,
-                search.heading,
-                search.turn,
+                search.heading_rad,
+                search.turn_rad,
                 swing,
                 &contact,
                 yaw,
@@ -139,8 +139,8 @@ impl Walker {
             sk,
             &ik,
             key,
-            search.heading,
-            search.turn,
+            search.heading_rad,
+            search.turn_rad,
             swing,
             &contact,
             yaw,
@@ -293,7 +293,7 @@ impl Walker {
         }
         Ok(StepOutcome::Stopped(match unreachable {
             Some((target, error)) => {
-                StopReason::Unreachable { step: state.steps, position, target, error }
+                StopReason::Unreachable { step: state.steps, position, target, error_m: error }
             }
             None => StopReason::NoFoothold {
                 step: state.steps,
@@ -343,7 +343,7 @@ impl Walker {
         }
         // The whole sole on the tread it aims for, never in a riser or over an edge.
         let sole = self.sole(state.swing);
-        let rise = search.stair.map_or(0.0, |s| s.rise);
+        let rise = search.stair.map_or(0.0, |s| s.rise_m);
         let footing = Footing {
             target_z_m: hit.target.z,
             rise_m: rise,
@@ -357,7 +357,7 @@ impl Walker {
                 !footing.overhang && fitting_heel(surface, target, dir, sole, &lenient).is_some();
             Ok(Attempt::OffEdge(probe, target, would))
         };
-        let dir = DVec2::from_angle(search.heading);
+        let dir = DVec2::from_angle(search.heading_rad);
         match fitting_heel(surface, hit.target, dir, sole, &footing) {
             Some(heel) => hit.target = heel,
             None => return refused(hit.target, dir),
@@ -424,8 +424,8 @@ impl Walker {
             heel_target: hit.target,
             region: hit.region,
             bridged: hit.bridged,
-            turn_rad: search.turn,
-            stride_m: search.stride,
+            turn_rad: search.turn_rad,
+            stride_m: search.stride_m,
             timings: *timings,
             stair: search.stair,
             toe_clearance_m: toe_clearance,
@@ -462,7 +462,7 @@ impl Walker {
             let dir = if d.length() > 0.05 {
                 d.normalize()
             } else {
-                DVec2::new(search.heading.cos(), search.heading.sin())
+                DVec2::new(search.heading_rad.cos(), search.heading_rad.sin())
             };
             let back = (-sk.heel_offset(sw).x).max(0.0);
             let front = flat_foot_length(sk, sw) - back;
@@ -478,7 +478,7 @@ impl Walker {
                 start: &state.pose,
                 target,
                 heading: state.heading_rad,
-                turn: search.turn,
+                turn: search.turn_rad,
                 contact,
                 target_floor,
                 swing_path: options.swing_path,

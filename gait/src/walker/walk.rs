@@ -81,7 +81,7 @@ impl Walker {
             vec![Footprint { position: state.stance_heel, side: options.first_swing.opposite() }];
         let mut steps = Vec::new();
         let mut timings = StageTimings::default();
-        let mut step_seconds = 0.0;
+        let mut step_time_s = 0.0;
         let mut max_turn_rad: f64 = 0.0;
         let mut path_length_m = 0.0;
         let mut k = 0;
@@ -110,7 +110,7 @@ impl Walker {
             let reach = path[(k + 2).min(n - 1)];
             let t = Instant::now();
             let outcome = self.step(surface, foothold, &state, reach, options)?;
-            step_seconds += t.elapsed().as_secs_f64();
+            step_time_s += t.elapsed().as_secs_f64();
             match outcome {
                 StepOutcome::Stepped(step) => {
                     let next = self.advance(&state, &step);
@@ -149,7 +149,7 @@ impl Walker {
             path_length_m,
             walk_time_s,
             timings,
-            step_seconds,
+            step_time_s,
             speed: self.gait.speed(),
         })
     }

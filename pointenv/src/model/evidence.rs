@@ -115,8 +115,8 @@ impl SurfaceEvidence for EnvironmentModel {
             })
             .unwrap_or(false);
         Some(ScanQuality {
-            surface_rms_m: plane.rms,
-            range_noise_m: plane.rms * per_column.sqrt(),
+            surface_rms_m: plane.rms_m,
+            range_noise_m: plane.rms_m * per_column.sqrt(),
             columns: cols.len(),
             density_per_m2: points as f64 / area,
             scanned_fraction: if scanned + bridged > 0 {

@@ -12,17 +12,17 @@ use crate::query::{
 impl WalkSurface for EnvironmentModel {
     fn regions_in_cylinder(&self, cyl: &Cylinder) -> Vec<RegionHit> {
         let mut hits: Vec<(u32, usize, DVec3)> = Vec::new();
-        let finite = cyl.centre.is_finite() && cyl.radius.is_finite() && cyl.z_min <= cyl.z_max;
-        if !finite || cyl.radius < 0.0 {
+        let finite = cyl.centre.is_finite() && cyl.radius_m.is_finite() && cyl.z_min <= cyl.z_max;
+        if !finite || cyl.radius_m < 0.0 {
             return Vec::new();
         }
         let g = &self.grid;
-        let lo = cyl.centre - DVec2::splat(cyl.radius);
-        let hi = cyl.centre + DVec2::splat(cyl.radius);
+        let lo = cyl.centre - DVec2::splat(cyl.radius_m);
+        let hi = cyl.centre + DVec2::splat(cyl.radius_m);
         let (Some((x0, y0)), Some((x1, y1))) = (clamp_column(g, lo), clamp_column(g, hi)) else {
             return Vec::new();
         };
-        let r2 = cyl.radius * cyl.radius;
+        let r2 = cyl.radius_m * cyl.radius_m;
         for x in x0..=x1 {
             for y in y0..=y1 {
                 let run = self.columns.run(x, y);

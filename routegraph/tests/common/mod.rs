@@ -90,7 +90,7 @@ impl WalkSurface for BoxWorld {
             .filter_map(|(i, f)| {
                 let c = cyl.centre.clamp(f.min, f.max);
                 let z = f.z(c);
-                (c.distance(cyl.centre) <= cyl.radius && z >= cyl.z_min && z <= cyl.z_max)
+                (c.distance(cyl.centre) <= cyl.radius_m && z >= cyl.z_min && z <= cyl.z_max)
                     .then(|| RegionHit { region: i as RegionId, count: 1, centroid: c.extend(z) })
             })
             .collect()

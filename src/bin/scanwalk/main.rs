@@ -592,7 +592,7 @@ fn walk(trip: &TripArgs, who: &BodyArgs, out: &WalkOutputs, json: bool) -> Resul
             summary.path_length_m,
             summary.walk_time_s,
             summary.max_turn_deg,
-            summary.stop.as_ref().map(|r| format!(" ({r:?})")).unwrap_or_default()
+            summary.stop.as_ref().map(|r| format!(" ({r})")).unwrap_or_default()
         );
     }
     Ok(())
