@@ -61,7 +61,7 @@ pub trait Foothold {
 /// struct HalfFloor;
 /// impl WalkSurface for HalfFloor {
 ///     fn regions_in_cylinder(&self, c: &Cylinder) -> Vec<RegionHit> {
-///         if c.centre.x + c.radius < 1.0 && c.z_min <= 0.0 && c.z_max >= 0.0 {
+///         if c.centre.x + c.radius_m < 1.0 && c.z_min <= 0.0 && c.z_max >= 0.0 {
 ///             vec![RegionHit { region: 0, count: 50, centroid: c.centre.extend(0.0) }]
 ///         } else {
 ///             vec![]

@@ -54,7 +54,7 @@ use search::level_or;
 /// impl WalkSurface for Floor {
 ///     fn regions_in_cylinder(&self, c: &Cylinder) -> Vec<RegionHit> {
 ///         if c.z_min > 0.0 || c.z_max < 0.0 { return vec![]; }
-///         let n = (std::f64::consts::PI * c.radius * c.radius / 4e-4).round() as usize;
+///         let n = (std::f64::consts::PI * c.radius_m * c.radius_m / 4e-4).round() as usize;
 ///         vec![RegionHit { region: 0, count: n, centroid: c.centre.extend(0.0) }]
 ///     }
 ///     fn support(&self, _: DVec2, _: f64, _: f64) -> Option<Support> {
