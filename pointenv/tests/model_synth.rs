@@ -51,6 +51,26 @@ fn synthetic_office_matches_its_truth() {
             .find(|r| (r.height_m - floor.ceiling_z).abs() < 0.05 && r.area_m2 > 5.0);
         assert!(ceiling.is_none(), "ceiling of `{}` taken for a walk surface", floor.name);
     }
+    // No walk surface hangs under a storey's floor deeper than a slab and with less than 1 m
+    // of room (the soffits of the ground floor's door lintels, seen from below): nobody
+    // stands there, and the floor over one would count as an obstacle to it, so that a
+    // foot on the floor "reached into" its own floor. (KNOWN GAP: a fragment of the slab's
+    // underside itself, 0.25 m down, can remain where the upper floor covers less than 70 %
+    // of it.)
+    for r in m.regions() {
+        let xy = r.centroid.truncate();
+        let over = truth.floors.iter().find(|f| {
+            let gap = f.z - r.height_m;
+            gap > 0.3 && gap < 1.0 && m.support(xy, f.z, 0.02).is_some()
+        });
+        assert!(
+            over.is_none(),
+            "region {} at {:.2} m lies under a floor: {:?}",
+            r.id,
+            r.height_m,
+            r.centroid
+        );
+    }
     // The entrance and the top stand on a walk surface at their height, and most other
     // places do (KNOWN GAP: a few on ramp seams and in furnished rooms are missed).
     let on_surface = |p: &[f64; 3]| {

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::bridge::{self, Ctx, Footprint, Union};
 use super::grow::{self, CoarseHeights, GrowParams, Grown, SurfaceHeights, NONE};
+use super::headroom;
 use super::lattice;
 use super::layers::Layers;
 use super::obstacles::{self, ObstacleGrid};
@@ -350,6 +351,11 @@ impl EnvironmentBuilder {
                 (f.own.len() + f.filled.len()) as f64 * cell_area >= self.min_region_area_m2
             })
             .collect();
+        // A patch with less than a person's height under another surface is no walk surface
+        // (a lintel's soffit seen from below), nor is anything above it an obstacle.
+        let covered = headroom::covered(&kept.iter().map(|(_, f)| f).collect::<Vec<_>>());
+        let mut covered = covered.into_iter();
+        kept.retain(|_| !covered.next().unwrap_or(false));
         if kept.is_empty() {
             return Err(Error::NoWalkSurface { q_points: q.len(), largest_patch_m2 });
         }

@@ -7,6 +7,7 @@ mod contacts;
 mod evidence;
 mod features;
 mod grow;
+mod headroom;
 mod lattice;
 mod layers;
 pub(crate) mod normals;
