@@ -117,6 +117,17 @@ impl Finding {
         self
     }
 
+    /// The [`element`](Self::element) of a finding about the simulated walk rather than
+    /// the building (a body contact where the way had room for the body): kept as
+    /// information, never a warning.
+    pub const WALK_ELEMENT: &'static str = "walk";
+
+    /// True for a finding about the simulated walk, not the building (see
+    /// [`WALK_ELEMENT`](Self::WALK_ELEMENT)).
+    pub fn is_about_the_walk(&self) -> bool {
+        self.severity == Severity::Info && self.element.as_deref() == Some(Self::WALK_ELEMENT)
+    }
+
     /// Names the building element.
     pub fn with_element(mut self, element: impl Into<String>) -> Finding {
         self.element = Some(element.into());

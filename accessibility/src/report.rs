@@ -72,5 +72,11 @@ pub fn text_summary(e: &Evaluation) -> String {
             f.uncertainty_note()
         );
     }
+    // What the simulated walk did that says nothing about the building, so that a reader
+    // sees why no warning was raised there.
+    for f in e.findings.iter().filter(|f| f.is_about_the_walk()) {
+        let [x, y, z] = f.location;
+        let _ = writeln!(s, "  note {}: {} at ({x:.2}, {y:.2}, {z:.2})", f.rule, f.message);
+    }
     s
 }

@@ -116,18 +116,46 @@ impl Default for BodyClearance {
 /// obstacle needs no segment queries.
 const REACH_M: f64 = 0.9;
 
+/// The body's nearest approach to an obstacle over a walk (see [`nearest_approach`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Approach {
+    /// The smallest clearance (m): negative where a capsule reaches into an obstacle.
+    pub clearance_m: f64,
+    /// The middle of the capsule that came nearest.
+    pub at: DVec3,
+    /// Which segment.
+    pub segment: &'static str,
+    /// The pelvis in that frame.
+    pub pelvis: DVec3,
+    /// How far the body reaches to either side of its line in straight level walking (m):
+    /// arm swing and the pelvis's sway included; NaN when the walk has no straight level
+    /// step to show it.
+    pub reach_m: f64,
+}
+
 /// The smallest clearance and where: (clearance m, location, segment).
 pub fn min_body_clearance(
     ctx: &Context,
     frame_stride: usize,
     search_radius_m: f64,
 ) -> Option<(f64, DVec3, &'static str)> {
+    nearest_approach(ctx, frame_stride, search_radius_m).map(|a| (a.clearance_m, a.at, a.segment))
+}
+
+/// The body's smallest clearance over the walk's frames (every `frame_stride`-th), with
+/// where, the pelvis then, and the body's sideways reach; a walk that never comes within
+/// `search_radius_m` of an obstacle reports that radius at its first frame.
+pub fn nearest_approach(
+    ctx: &Context,
+    frame_stride: usize,
+    search_radius_m: f64,
+) -> Option<Approach> {
     let (walk, body) = (ctx.walk?, ctx.body?);
     let sk = body.skeleton();
     let s = body.dimensions().stature_m / REFERENCE_STATURE_M;
     let reach = REACH_M * s + search_radius_m;
     let mut world = WorldTransforms::default();
-    let mut best: Option<(f64, DVec3, &'static str)> = None;
+    let mut best: Option<Approach> = None;
     for pose in walk.motion.poses.iter().step_by(frame_stride.max(1)) {
         let root = pose.root_position;
         if !root.is_finite() {
@@ -150,15 +178,87 @@ pub fn min_body_clearance(
             }
             let d = ctx.model.segment_clearance(cap.a, cap.b, search_radius_m + cap.radius_m);
             let clear = d - cap.radius_m;
-            if best.is_none_or(|b| clear < b.0) {
-                best = Some((clear, (cap.a + cap.b) * 0.5, cap.name));
+            if best.is_none_or(|b| clear < b.clearance_m) {
+                best = Some(Approach {
+                    clearance_m: clear,
+                    at: (cap.a + cap.b) * 0.5,
+                    segment: cap.name,
+                    pelvis: root,
+                    reach_m: f64::NAN,
+                });
             }
         }
     }
     // No frame came near an obstacle: the clearance is at least the search radius.
     best.or_else(|| {
-        walk.motion.poses.first().map(|p| (search_radius_m, p.root_position, "whole body"))
+        walk.motion.poses.first().map(|p| Approach {
+            clearance_m: search_radius_m,
+            at: p.root_position,
+            segment: "whole body",
+            pelvis: p.root_position,
+            reach_m: f64::NAN,
+        })
     })
+    .map(|a| Approach { reach_m: lateral_reach(walk, body, frame_stride).unwrap_or(f64::NAN), ..a })
+}
+
+/// Straight level steps (turning less than this, radians) show the body's own width.
+const STRAIGHT_RAD: f64 = 0.09;
+/// Steps enough to see both arms swing at both extremes, twice.
+const REACH_STEPS: usize = 6;
+
+/// How far the body reaches to either side of its line in straight level walking (m): the
+/// capsules' outermost extent square to the pelvis's way over each step (so its sway is
+/// in), over the walk's first straight level steps; `None` without one.
+fn lateral_reach(walk: &gait::Walk, body: &Body, frame_stride: usize) -> Option<f64> {
+    let n = gait::FRAMES_PER_STEP;
+    let poses = &walk.motion.poses;
+    let mut world = WorldTransforms::default();
+    let mut reach: Option<f64> = None;
+    let straight = walk.steps.iter().enumerate().filter(|(_, s)| {
+        s.turn_rad.abs() < STRAIGHT_RAD && s.stair.is_none_or(|st| st.rise_m == 0.0)
+    });
+    for (i, _) in straight.take(REACH_STEPS) {
+        let (Some(a), Some(b)) = (poses.get(i * n), poses.get((i + 1) * n)) else { break };
+        let (a, b) = (a.root_position.truncate(), b.root_position.truncate());
+        let Some(dir) = (b - a).try_normalize() else { continue };
+        for pose in poses[i * n..=(i + 1) * n].iter().step_by(frame_stride.max(1)) {
+            body.skeleton().forward_kinematics(pose, &mut world);
+            for cap in capsules(body, &world) {
+                let side = |p: DVec3| dir.perp_dot(p.truncate() - a).abs();
+                let r = side(cap.a).max(side(cap.b)) + cap.radius_m;
+                reach = Some(reach.map_or(r, |m| m.max(r)));
+            }
+        }
+    }
+    reach
+}
+
+/// Where the walk had S^0 at `pelvis`: (the trajectory's free half-width there, the
+/// pelvis's distance from it), both horizontal; `None` without a trajectory.
+fn room_at(ctx: &Context, pelvis: DVec3) -> Option<(f64, f64)> {
+    let t = &ctx.plan?.trajectory;
+    let p = pelvis.truncate();
+    let mut best: Option<(f64, f64)> = None;
+    for (j, w) in t.points.windows(2).enumerate() {
+        let (a, b) = (w[0].truncate(), w[1].truncate());
+        let d = b - a;
+        let u = if d.length_squared() > 0.0 {
+            ((p - a).dot(d) / d.length_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let off = (a + d * u).distance(p);
+        if best.is_none_or(|b| off < b.1) {
+            let (ca, cb) = (t.clearance_m.get(j), t.clearance_m.get(j + 1));
+            let room = match (ca, cb) {
+                (Some(&ca), Some(&cb)) => ca + (cb - ca) * u,
+                _ => continue,
+            };
+            best = Some((room, off));
+        }
+    }
+    best
 }
 
 impl Criterion for BodyClearance {
@@ -167,11 +267,10 @@ impl Criterion for BodyClearance {
     }
 
     fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
-        let Some((clear, at, segment)) =
-            min_body_clearance(ctx, self.frame_stride, self.search_radius_m)
-        else {
+        let Some(approach) = nearest_approach(ctx, self.frame_stride, self.search_radius_m) else {
             return;
         };
+        let Approach { clearance_m: clear, at, segment, .. } = approach;
         let f = Finding::info(
             rule_ids::body::CLEARANCE,
             "digital human segments as capsules (radii from ANSUR II means, scaled by \
@@ -195,8 +294,34 @@ impl Criterion for BodyClearance {
         let floor_at = ctx.model.support_below(at, 0.0).map_or(at, |s| at.truncate().extend(s.z));
         let mut f = f.with_uncertainty(ctx.place().face(floor_at, floor));
         if clear < 0.0 {
-            f.severity = Severity::Warning;
             f.limit = Some(0.0);
+            // Whose finding: the building's where the way leaves the body less room beside
+            // S^0 than it reaches; the walk's where there was room and the walker left the
+            // line (a corner cut or overshot). Only the first is a warning.
+            let need = approach.reach_m;
+            match room_at(ctx, approach.pelvis) {
+                Some((room, off)) if need.is_finite() && room >= need => {
+                    f.element = Some(Finding::WALK_ELEMENT.into());
+                    f.message = format!(
+                        "{}: the walk left its line S^0 by {:.0} mm here, where the way has {:.2} m of \
+                         room beside the line for a body reaching {:.2} m to the side (arm swing \
+                         and sway): a limit of the simulated walk, not of the building",
+                        f.message,
+                        off * 1000.0,
+                        room,
+                        need
+                    );
+                }
+                Some((room, _)) if need.is_finite() => {
+                    f.severity = Severity::Warning;
+                    f.message = format!(
+                        "{}: the way has {:.2} m of room beside its line here, less than the \
+                         {:.2} m the body reaches to the side (arm swing and sway)",
+                        f.message, room, need
+                    );
+                }
+                _ => f.severity = Severity::Warning,
+            }
         }
         out.push(f);
     }

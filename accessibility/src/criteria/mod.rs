@@ -16,7 +16,9 @@ mod toe_clearance;
 mod turning_space;
 mod walk_figures;
 
-pub use body_clearance::{capsules, min_body_clearance, BodyClearance, Capsule};
+pub use body_clearance::{
+    capsules, min_body_clearance, nearest_approach, Approach, BodyClearance, Capsule,
+};
 pub use clear_width::{narrow_places, passage_widths, ClearWidth, NarrowPlace};
 pub use edges::{fit_edge, fit_lip, EdgeFit, LipFit, RidgeFit, StepFit, REACH_M};
 pub use level_changes::{
