@@ -234,8 +234,13 @@ fn lateral_reach(walk: &gait::Walk, body: &Body, frame_stride: usize) -> Option<
     reach
 }
 
+/// How far below the pelvis S^0 may lie (m): the pelvis stands about 0.9 m over the floor
+/// of a 1.75 m adult, and on a stair the line beside it may be a riser or two lower.
+const S0_BELOW_PELVIS_M: f64 = 1.6;
+
 /// Where the walk had S^0 at `pelvis`: (the trajectory's free half-width there, the
-/// pelvis's distance from it), both horizontal; `None` without a trajectory.
+/// pelvis's distance from it), both horizontal, from the nearest part of S^0 on the floor
+/// below the pelvis; `None` without a trajectory.
 fn room_at(ctx: &Context, pelvis: DVec3) -> Option<(f64, f64)> {
     let t = &ctx.plan?.trajectory;
     let p = pelvis.truncate();
@@ -248,6 +253,11 @@ fn room_at(ctx: &Context, pelvis: DVec3) -> Option<(f64, f64)> {
         } else {
             0.0
         };
+        // S^0 lies on the floor the pelvis stands over, not on a storey above or below.
+        let z = w[0].z + (w[1].z - w[0].z) * u;
+        if !(pelvis.z - S0_BELOW_PELVIS_M..=pelvis.z).contains(&z) {
+            continue;
+        }
         let off = (a + d * u).distance(p);
         if best.is_none_or(|b| off < b.1) {
             let (ca, cb) = (t.clearance_m.get(j), t.clearance_m.get(j + 1));
