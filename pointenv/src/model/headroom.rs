@@ -9,9 +9,10 @@
 //! "obstacle" (between foot and head height over the patch), and a body walking that floor
 //! then "reaches into" its own floor.
 
-use rustc_hash::FxHashMap;
+use rayon::prelude::*;
 
 use super::bridge::Footprint;
+use super::voxel::pack_column;
 
 /// Less room than this above a surface (m), and no one stands on it: well below the
 /// stature of the smallest walker profiled (a child of about 7, 1.22 m; Lythgo et al.
@@ -32,30 +33,30 @@ const MIN_GAP_M: f64 = 0.08;
 /// scanned columns count: a surface bridged over a blind spot may be bridged wrongly, and
 /// must not take away what lies under it.
 pub(crate) fn covered(footprints: &[&Footprint]) -> Vec<bool> {
-    let mut by_column: FxHashMap<(u64, u64), Vec<(usize, f64)>> = FxHashMap::default();
-    for (r, fp) in footprints.iter().enumerate() {
-        for &(x, y, z) in &fp.own {
-            by_column.entry((x, y)).or_default().push((r, z));
+    // Every region's own columns, sorted by column: the surfaces one above another in a
+    // column come together (a sort is several times faster than hashing every column of
+    // a building's floors).
+    let mut cells: Vec<(u64, u32, f64)> = footprints
+        .iter()
+        .enumerate()
+        .flat_map(|(r, fp)| fp.own.iter().map(move |&(x, y, z)| (pack_column(x, y), r as u32, z)))
+        .collect();
+    cells.par_sort_unstable_by_key(|c| c.0);
+    let mut under = vec![0usize; footprints.len()];
+    for column in cells.chunk_by(|a, b| a.0 == b.0).filter(|c| c.len() > 1) {
+        for &(_, r, z) in column {
+            let gap = |&(_, o, zo): &(u64, u32, f64)| {
+                o != r && zo - z > MIN_GAP_M && zo - z < MIN_HEADROOM_M
+            };
+            if column.iter().any(gap) {
+                under[r as usize] += 1;
+            }
         }
     }
     footprints
         .iter()
-        .enumerate()
-        .map(|(r, fp)| {
-            if fp.own.is_empty() {
-                return false;
-            }
-            let under = fp
-                .own
-                .iter()
-                .filter(|&&(x, y, z)| {
-                    by_column[&(x, y)]
-                        .iter()
-                        .any(|&(o, zo)| o != r && zo - z > MIN_GAP_M && zo - z < MIN_HEADROOM_M)
-                })
-                .count();
-            under as f64 >= COVERED_SHARE * fp.own.len() as f64
-        })
+        .zip(under)
+        .map(|(fp, n)| !fp.own.is_empty() && n as f64 >= COVERED_SHARE * fp.own.len() as f64)
         .collect()
 }
 
