@@ -383,7 +383,7 @@ where
         // of the building of its own and catch starts and goals that snap to it.
         return Sampled::Cramped;
     }
-    if centre && radius < p.wide_m && radius >= p.min_passage_m {
+    if centre && radius < p.wide_m {
         // Move up the clearance: along its gradient (away from the nearest obstacle), to
         // where the other side starts to close in, within the lattice cell. The clearance
         // changes by at most the distance moved, so the queries can be capped.
