@@ -232,3 +232,9 @@ pub fn ratio(grade: f64) -> String {
 
 /// Default slope tolerance, degrees (re-exported for criteria).
 pub const SLOPE_TOL_DEG: f64 = tolerance::SLOPE_DEG;
+
+/// Steeper than this (degrees), a walking surface is a ramp: 1:20 (ADA 2010 §402.2,
+/// §405.1) plus the plane fits' slope tolerance.
+pub(crate) fn ramp_threshold_deg() -> f64 {
+    slope_deg(crate::rules::ada2010::RUNNING_SLOPE) + SLOPE_TOL_DEG
+}

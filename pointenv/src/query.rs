@@ -253,10 +253,13 @@ pub struct RegionPlane {
 impl RegionPlane {
     /// Height of the plane at `(x, y)`.
     pub fn plane_z(&self, x: f64, y: f64) -> f64 {
-        self.centroid.z
-            + self.gradient.x * (x - self.centroid.x)
-            + self.gradient.y * (y - self.centroid.y)
+        plane_height(self.centroid, self.gradient, x, y)
     }
+}
+
+/// Height at `(x, y)` of the plane through `centroid` with `gradient` (dz/dx, dz/dy).
+pub(crate) fn plane_height(centroid: DVec3, gradient: DVec2, x: f64, y: f64) -> f64 {
+    centroid.z + gradient.x * (x - centroid.x) + gradient.y * (y - centroid.y)
 }
 
 impl From<&Region> for RegionPlane {

@@ -245,9 +245,7 @@ pub fn route_samples(ctx: &Context) -> Vec<RouteSample> {
     let column = ctx.model.column_size();
     let step = 2.0 * if column > 0.0 && column.is_finite() { column } else { 0.05 };
     let treads: Vec<u32> = ctx.model.stairs().iter().flat_map(|s| s.treads.clone()).collect();
-    // 1:20 (ADA 405.1) plus the slope tolerance of the plane fits.
-    let ramp_deg = crate::finding::slope_deg(crate::rules::ada2010::RUNNING_SLOPE)
-        + crate::finding::SLOPE_TOL_DEG;
+    let ramp_deg = crate::finding::ramp_threshold_deg();
     let excluded = |r: u32| {
         treads.contains(&r) || ctx.model.region_plane(r).is_some_and(|g| g.slope_deg > ramp_deg)
     };

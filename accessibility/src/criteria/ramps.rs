@@ -5,8 +5,8 @@ use pointenv::Ramp;
 
 use super::Criterion;
 use crate::context::Context;
-use crate::finding::{judge, ratio, slope_deg, Bound, Finding};
-use crate::rules::{ada2010, tolerance, Limit, Limits};
+use crate::finding::{judge, ramp_threshold_deg, ratio, slope_deg, Bound, Finding};
+use crate::rules::{tolerance, Limit, Limits};
 use crate::uncertainty::{combine, COVERAGE_K};
 
 use super::slope_fit::SlopeFit;
@@ -240,7 +240,7 @@ pub fn trimmed_slopes(model: &dyn pointenv::Environment, region: u32) -> Option<
 /// after the stretch.
 fn route_runs(ctx: &Context) -> Vec<(Run, Option<f64>)> {
     let nodes: Vec<_> = ctx.audited_nodes().collect();
-    let ramp_deg = slope_deg(ada2010::RUNNING_SLOPE) + tolerance::SLOPE_DEG;
+    let ramp_deg = ramp_threshold_deg();
     let acc = ctx.model.accuracy();
     let owned = |r: u32| ctx.model.ramps().iter().any(|m| m.runs.iter().any(|x| x.region == r));
     let sloped =

@@ -4,8 +4,7 @@ use glam::{DVec2, DVec3};
 
 use super::Criterion;
 use crate::context::Context;
-use crate::finding::{judge, ratio, slope_deg, Bound, Finding};
-use crate::rules::{ada2010, tolerance};
+use crate::finding::{judge, ramp_threshold_deg, ratio, slope_deg, Bound, Finding};
 use crate::uncertainty::{combine, COVERAGE_K};
 
 use super::slope_fit::SlopeFit;
@@ -28,7 +27,7 @@ impl Criterion for Slopes {
         if nodes.is_empty() {
             return;
         }
-        let ramp_deg = slope_deg(ada2010::RUNNING_SLOPE) + tolerance::SLOPE_DEG;
+        let ramp_deg = ramp_threshold_deg();
         let acc = ctx.model.accuracy();
         let lim = ctx.limits();
         let mut steepest: Option<(f64, DVec3)> = None;

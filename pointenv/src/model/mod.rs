@@ -74,9 +74,7 @@ pub struct Region {
 impl Region {
     /// Height of the region's fitted plane at `(x, y)`.
     pub fn plane_z(&self, x: f64, y: f64) -> f64 {
-        self.centroid.z
-            + self.gradient.x * (x - self.centroid.x)
-            + self.gradient.y * (y - self.centroid.y)
+        crate::query::plane_height(self.centroid, self.gradient, x, y)
     }
 }
 
