@@ -81,8 +81,8 @@ fn house_stair_risers_are_the_adults_and_refuse_the_older_body() {
     // (A straight flight of 0.21–0.22 m risers is not yet found by pointenv's detector in
     // these scans: a tread in a scanner's blind disc merges into the one below.)
     for case in [
-        Case { spec: spec(StairShape::U, 0.21, 0.25, 1.0, Walls::Both), seed: 2 },
-        Case { spec: spec(StairShape::U, 0.21, 0.27, 0.9, Walls::Left), seed: 4 },
+        Case { spec: spec(StairShape::U, 0.22, 0.25, 1.0, Walls::Both), seed: 2 },
+        Case { spec: spec(StairShape::U, 0.22, 0.27, 0.9, Walls::Left), seed: 4 },
     ] {
         let what = format!("{:?} {}", case.spec.shape, case.spec.riser_m);
         let e = evaluate(&case, &[Profile::adult(), Profile::elderly()]);
@@ -149,14 +149,25 @@ fn the_adult_walks_scanned_stairs_across_the_range_up_and_down() {
     assert!(failed.is_empty(), "{} failed:\n{}", failed.len(), failed.join("\n"));
 }
 
-/// The known gaps: run with `--ignored --nocapture` to see what stops each.
+/// The known gaps: run with `--ignored --nocapture` to see what stops each (or which
+/// check fails).
 #[test]
 #[ignore = "known gaps of issue 11 on scanned stairs: prints each"]
 fn scanned_gaps() {
     for c in SCANNED_GAPS {
         let (what, case) = scanned_case(c);
-        for (dir, e) in ["up", "down"].into_iter().zip(evaluate_both_ways(&case).0) {
-            println!("{what} {dir}: reachable {} {:?}", e.reachable, e.reason);
+        let (evaluations, goings) = evaluate_both_ways(&case);
+        for (dir, e) in ["up", "down"].into_iter().zip(evaluations) {
+            let what = format!("{what} {dir}");
+            let check = std::panic::catch_unwind(|| {
+                assert!(e.reachable, "{what}: {:?}", e.reason);
+                assert!(e.steps.unwrap_or(0) >= 6, "{what}: {:?} steps for 12 risers", e.steps);
+                assert_rule_findings(&what, c.2, &goings, &e);
+            });
+            match check {
+                Ok(()) => println!("{what}: passes"),
+                Err(e) => println!("{}", e.downcast_ref::<String>().cloned().unwrap_or_default()),
+            }
         }
     }
 }
@@ -165,39 +176,38 @@ fn scanned_gaps() {
 type Scanned = (StairShape, Turn, f64, f64, f64, Walls, u64);
 
 #[rustfmt::skip]
-const SCANNED: [Scanned; 11] = [
+const SCANNED: [Scanned; 19] = [
     (StairShape::Straight, Turn::Left, 0.15, 0.30, 0.7, Walls::Both, 1),
     (StairShape::Straight, Turn::Right, 0.19, 0.26, 1.1, Walls::Left, 2),
     (StairShape::Straight, Turn::Left, 0.23, 0.20, 1.0, Walls::None, 1),
+    (StairShape::Straight, Turn::Left, 0.23, 0.20, 0.7, Walls::Both, 1),
+    (StairShape::Straight, Turn::Left, 0.23, 0.20, 0.7, Walls::Both, 2),
     (StairShape::L, Turn::Left, 0.15, 0.30, 1.0, Walls::None, 1),
     (StairShape::L, Turn::Right, 0.19, 0.26, 0.7, Walls::Both, 2),
     (StairShape::L, Turn::Left, 0.23, 0.20, 1.1, Walls::Left, 2),
+    (StairShape::L, Turn::Left, 0.23, 0.20, 0.7, Walls::Both, 1),
+    (StairShape::L, Turn::Left, 0.23, 0.20, 1.0, Walls::None, 1),
     (StairShape::U, Turn::Left, 0.15, 0.30, 0.7, Walls::Both, 2),
     (StairShape::U, Turn::Right, 0.19, 0.26, 1.0, Walls::None, 1),
     (StairShape::U, Turn::Left, 0.23, 0.20, 0.7, Walls::Both, 1),
     (StairShape::Winder, Turn::Left, 0.15, 0.30, 1.1, Walls::Left, 1),
-    (StairShape::Winder, Turn::Right, 0.19, 0.26, 1.1, Walls::Left, 2),
-];
-
-/// Scanned stairs the adult does not yet walk both ways (issue 11 stays open on them):
-/// steep stairs, where a sparsely scanned tread has fewer than the foothold rule's 3 points
-/// under the foot or its front is taken by the tread below, bridged under its nosing, and
-/// the entry onto winders; one whose detector merges two risers into one of 0.30 m (a tread
-/// in a scanner's blind disc); and one whose walk is fine but one tread measures 0.187 m
-/// for 0.20 m (its front 13 mm taken by the tread below, bridged under its nosing).
-#[rustfmt::skip]
-const SCANNED_GAPS: [Scanned; 11] = [
-    (StairShape::Straight, Turn::Left, 0.23, 0.20, 0.7, Walls::Both, 2),
-    (StairShape::Winder, Turn::Left, 0.23, 0.20, 1.1, Walls::Left, 1),
-    (StairShape::L, Turn::Left, 0.15, 0.30, 1.0, Walls::None, 2),
-    (StairShape::Straight, Turn::Left, 0.23, 0.20, 0.7, Walls::Both, 1),
-    (StairShape::L, Turn::Left, 0.23, 0.20, 0.7, Walls::Both, 1),
-    (StairShape::L, Turn::Left, 0.23, 0.20, 1.0, Walls::None, 1),
-    (StairShape::Winder, Turn::Left, 0.15, 0.30, 0.7, Walls::Both, 1),
     (StairShape::Winder, Turn::Left, 0.15, 0.30, 0.7, Walls::Both, 2),
+    (StairShape::Winder, Turn::Right, 0.19, 0.26, 1.1, Walls::Left, 2),
     (StairShape::Winder, Turn::Right, 0.19, 0.26, 0.7, Walls::Both, 2),
     (StairShape::Winder, Turn::Right, 0.19, 0.26, 1.0, Walls::None, 1),
     (StairShape::Winder, Turn::Left, 0.23, 0.20, 0.7, Walls::Both, 2),
+];
+
+/// Scanned stairs whose walk is right both ways but whose measurement is not (issue 11
+/// stays open on them): two where the detector takes two 0.15 m risers for one of 0.30 m
+/// (a tread in a scanner's blind disc) and reports a false riser violation; one where a
+/// winder tread measures 0.187 m for 0.20 m (its front 13 mm taken by the tread below,
+/// bridged under its nosing).
+#[rustfmt::skip]
+const SCANNED_GAPS: [Scanned; 3] = [
+    (StairShape::Winder, Turn::Left, 0.23, 0.20, 1.1, Walls::Left, 1),
+    (StairShape::L, Turn::Left, 0.15, 0.30, 1.0, Walls::None, 2),
+    (StairShape::Winder, Turn::Left, 0.15, 0.30, 0.7, Walls::Both, 1),
 ];
 
 fn scanned_case(c: Scanned) -> (String, Case) {

@@ -15,7 +15,7 @@ use super::obstacles::{self, ObstacleGrid};
 use super::plane::PlaneFit;
 use super::surface::{ColumnSurface, SurfaceIndex};
 use super::voxel::{self, Columns, VoxelGrid};
-use super::{features, normals, EnvironmentModel, PointClass, Region};
+use super::{features, normals, nosings, EnvironmentModel, PointClass, Region};
 use crate::error::{Error, Result};
 use crate::{PointCloud, PointSource};
 
@@ -426,11 +426,13 @@ impl EnvironmentBuilder {
             obstacles,
             columns,
             surface,
+            nosings: Default::default(),
             obstacle_grid,
             stats,
         };
         progress("features");
         (model.stairs, model.ramps) = features::detect(&model);
+        model.nosings = nosings::NosingIndex::build(&model.grid, &model.surface, &model.stairs);
         clock.lap(&mut model.stats, "features");
         Ok(model)
     }

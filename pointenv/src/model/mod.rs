@@ -11,6 +11,7 @@ mod headroom;
 mod lattice;
 mod layers;
 pub(crate) mod normals;
+mod nosings;
 mod obstacles;
 mod plane;
 mod queries;
@@ -96,6 +97,8 @@ pub struct EnvironmentModel {
     obstacles: Vec<u32>,
     columns: Columns,
     surface: SurfaceIndex,
+    /// The stairs' nosing lines, which answer the walk surface near them.
+    nosings: nosings::NosingIndex,
     obstacle_grid: ObstacleGrid,
     stats: BuildStats,
 }

@@ -2,6 +2,8 @@
 
 use glam::{DVec2, DVec3};
 
+use super::surface::ColumnSurface;
+use super::voxel::pack_column;
 use super::{EnvironmentModel, PointClass};
 use crate::model::{Ramp, Stair};
 use crate::query::{
@@ -59,9 +61,7 @@ impl WalkSurface for EnvironmentModel {
 
     fn support(&self, xy: DVec2, near_z: f64, max_dz: f64) -> Option<Support> {
         let (ix, iy) = self.grid.column_of(xy.x, xy.y)?;
-        self.surface
-            .at_column(ix, iy)
-            .iter()
+        self.column_surfaces(ix, iy, xy)
             .filter(|s| (f64::from(s.z) - near_z).abs() <= max_dz)
             .min_by(|a, b| {
                 (f64::from(a.z) - near_z).abs().total_cmp(&(f64::from(b.z) - near_z).abs())
@@ -71,9 +71,7 @@ impl WalkSurface for EnvironmentModel {
 
     fn support_below(&self, p: DVec3, tolerance: f64) -> Option<Support> {
         let (ix, iy) = self.grid.column_of(p.x, p.y)?;
-        self.surface
-            .at_column(ix, iy)
-            .iter()
+        self.column_surfaces(ix, iy, p.truncate())
             .filter(|s| f64::from(s.z) <= p.z + tolerance)
             .max_by(|a, b| a.z.total_cmp(&b.z))
             .map(|s| self.support_at(p.truncate(), s.region, f64::from(s.z), s.bridged))
@@ -107,6 +105,23 @@ impl WalkSurface for EnvironmentModel {
 }
 
 impl EnvironmentModel {
+    /// The walk surfaces over column `(ix, iy)` as seen at `xy`: near a stair's nosing, the
+    /// tread on `xy`'s side of it in place of the column's own (see [`super::nosings`]).
+    fn column_surfaces(
+        &self,
+        ix: u64,
+        iy: u64,
+        xy: DVec2,
+    ) -> impl Iterator<Item = ColumnSurface> + '_ {
+        let own = self.surface.at_column(ix, iy);
+        let plane = |id: RegionId| self.regions[id as usize].plane_z(xy.x, xy.y);
+        let side = self.nosings.side(pack_column(ix, iy), xy, own, plane);
+        own.iter()
+            .copied()
+            .filter(move |s| side.is_none_or(|side| !side.replaces(s)))
+            .chain(side.map(|side| side.surface))
+    }
+
     /// Height on a sloped region is taken from its plane; on a level one from the column.
     fn support_at(&self, xy: DVec2, region: u32, column_z: f64, bridged: bool) -> Support {
         let z = match self.region(region) {
