@@ -1,13 +1,14 @@
 //! Issue 11 end to end on scanned stair cases that are not the office's (pointenv's
 //! `synth::stair_case`): an L-shaped stair with a quarter landing (0.19 m risers, 0.26 m
-//! goings), and U-shaped ones with a half landing and house-stair risers (0.21 m), walled
-//! on both sides or one. The adult climbs
-//! each (its body's 0.275 m step, `dhm::capacity`, not a rule set's limit); ADA 2010's
-//! riser and tread-depth violations are reported within 1 cm of the truth for every
-//! profile, reached or not; the older person (0.20 m) and the wheelchair user are refused
-//! with the stair named; every finding of the stair is kept. A sweep over straight, L, U and
-//! winder stairs of risers 0.15–0.23 m, goings 0.20–0.30 m and widths 0.7–1.1 m walks each
-//! up and down and checks its riser and tread findings against the truth.
+//! goings), and U-shaped ones with a half landing and house-stair risers (0.22 m), walled
+//! on both sides or one. The adult climbs each (its body's 0.275 m step, `dhm::capacity`,
+//! not a rule set's limit); ADA 2010's riser and tread-depth violations are reported within
+//! 1 cm of the truth for every profile, reached or not; the older person (0.20 m) and the
+//! wheelchair user are refused with the stair named; every finding of the stair is kept. A
+//! sweep over straight, L, U and winder stairs of risers 0.15–0.23 m, goings 0.20–0.30 m
+//! and widths 0.7–1.1 m walks the adult, the older person and the child up and down each
+//! their bodies can climb, refuses them the others, and checks the stair's riser and tread
+//! findings against the truth.
 
 use accessibility::rule_ids;
 use accessibility::{Evaluation, Evaluator, Profile, RuleSet, Severity};
@@ -123,31 +124,58 @@ fn assert_rule_findings(what: &str, riser: f64, goings: &[f64], e: &Evaluation) 
 
 /// Issue 11's range, scanned: straight, L, U and winder stairs turning either way, risers
 /// 0.15–0.23 m, goings 0.20–0.30 m, 0.7–1.1 m wide, walled on both sides, one or none,
-/// each with its own scan seed. The adult walks each up and back down, and the stair's rule
-/// findings are right both ways. Short treads (a 0.20 m going is shorter than the foot) and
-/// narrow flights were where the route graph used to find no way up (its lattice missed
-/// treads and sat off a narrow flight's middle). The cases not yet right (walk or
-/// measurement) are listed in `SCANNED_GAPS`.
+/// each with its own scan seed. Each walking profile follows its own body's step
+/// (`dhm::capacity`: adult 0.275 m, older person 0.20 m, child 0.192 m): where the risers
+/// are within it, it walks the stair up and back down; where they are beyond it by more
+/// than the route graph's 1 cm tolerance, it is refused with the stair and the riser named.
+/// Either way the stair's rule findings are right. Short treads (a 0.20 m going is shorter
+/// than the foot) and narrow flights were where the route graph used to find no way up;
+/// tread edges at the voxel column, not the nosing, were where the feet found no room. The
+/// cases not yet right are listed in `SCANNED_GAPS` (measurement) and `WALK_GAPS` (a
+/// profile's walk).
 #[test]
-fn the_adult_walks_scanned_stairs_across_the_range_up_and_down() {
+fn each_body_walks_the_scanned_stairs_it_can_and_is_refused_the_others() {
     let mut failed = Vec::new();
     for c in SCANNED {
         let (what, case) = scanned_case(c);
-        let (evaluations, goings) = evaluate_both_ways(&case);
-        for (dir, e) in ["up", "down"].into_iter().zip(evaluations) {
-            let what = format!("{what} {dir}");
-            let check = std::panic::catch_unwind(|| {
-                assert!(e.reachable, "{what}: {:?}", e.reason);
-                assert!(e.steps.unwrap_or(0) >= 6, "{what}: {:?} steps for 12 risers", e.steps);
-                assert_rule_findings(&what, c.2, &goings, &e);
-            });
-            if let Err(e) = check {
-                failed.push(e.downcast_ref::<String>().cloned().unwrap_or_default());
+        let scan = scanned(&case);
+        for profile in [Profile::adult(), Profile::elderly(), Profile::child()] {
+            let limit = profile.max_step_m();
+            let gap = WALK_GAPS.iter().any(|&(name, g)| name == profile.name && g == c);
+            let (evaluations, goings) = evaluate_both_ways_on(&scan, profile.clone());
+            for (dir, e) in ["up", "down"].into_iter().zip(evaluations) {
+                let what = format!("{} {what} {dir}", profile.name);
+                let check = std::panic::catch_unwind(|| {
+                    let why = e.reason.as_deref().unwrap_or_default();
+                    if c.2 <= limit && !gap {
+                        assert!(e.reachable, "{what}: {why}");
+                        assert!(e.steps.unwrap_or(0) >= 6, "{what}: {:?} steps", e.steps);
+                    } else if c.2 > limit + HEIGHT_TOLERANCE_M || gap {
+                        let named = why.contains("stair 0") && why.contains("riser");
+                        assert!(!e.reachable && named, "{what}: {why}");
+                    }
+                    assert_rule_findings(&what, c.2, &goings, &e);
+                });
+                if let Err(e) = check {
+                    failed.push(e.downcast_ref::<String>().cloned().unwrap_or_default());
+                }
             }
         }
     }
     assert!(failed.is_empty(), "{} failed:\n{}", failed.len(), failed.join("\n"));
 }
+
+/// The route graph's tolerance on step heights (`routegraph::RouteProfile`), which the
+/// walker shares: a riser within it of a body's limit may be climbed or refused.
+const HEIGHT_TOLERANCE_M: f64 = 0.01;
+
+/// Walks not yet right, by profile: the older person's step-to on 0.7 m winders (its
+/// leading foot finds no room on the tapered treads' narrow half; the stop names the riser).
+#[rustfmt::skip]
+const WALK_GAPS: [(&str, Scanned); 2] = [
+    ("elderly", (StairShape::Winder, Turn::Left, 0.15, 0.30, 0.7, Walls::Both, 2)),
+    ("elderly", (StairShape::Winder, Turn::Right, 0.19, 0.26, 0.7, Walls::Both, 2)),
+];
 
 /// The known gaps: run with `--ignored --nocapture` to see what stops each (or which
 /// check fails).
@@ -220,11 +248,20 @@ fn scanned_case(c: Scanned) -> (String, Case) {
 /// The adult's evaluation bottom → top and top → bottom of `case`, and the true goings of
 /// its treads on the walking line.
 fn evaluate_both_ways(case: &Case) -> ([Evaluation; 2], Vec<f64>) {
-    let (building, model, graph) = scanned(case);
+    evaluate_both_ways_on(&scanned(case), Profile::adult())
+}
+
+/// `profile`'s evaluation bottom → top and top → bottom of a scanned stair case, and the
+/// true goings of its treads on the walking line.
+fn evaluate_both_ways_on(
+    scan: &(SyntheticBuilding, EnvironmentModel, RouteGraph),
+    profile: Profile,
+) -> ([Evaluation; 2], Vec<f64>) {
+    let (building, model, graph) = scan;
     let place = |n: &str| DVec3::from_array(building.truth().places[n]);
-    let ev = Evaluator::new(Profile::adult(), RuleSet::Ada2010).expect("evaluator");
+    let ev = Evaluator::new(profile, RuleSet::Ada2010).expect("evaluator");
     let (bottom, top) = (place("bottom"), place("top"));
-    let run = |a, b| ev.evaluate(&model, &graph, a, b).expect("evaluation");
+    let run = |a, b| ev.evaluate(model, graph, a, b).expect("evaluation");
     let stair = &building.truth().stair;
     let goings = stair.treads.iter().map(|t| t.going.unwrap_or(stair.going)).collect();
     ([run(bottom, top), run(top, bottom)], goings)

@@ -108,40 +108,69 @@ pub struct StairInfo {
     /// the stair crosses, which the target trajectory crosses as a portal.
     #[serde(default)]
     pub nosings: Vec<[DVec3; 2]>,
+    /// Where each riser's nosing meets the stair's walking line
+    /// ([`pointenv::Stair::walking_line`]), bottom to top.
+    #[serde(default)]
+    pub walking_line: Vec<DVec2>,
+    /// Each riser turns from a neighbour (a winder, or the riser next to one), bottom to
+    /// top: people cross such risers on the walking line, not at the narrow end.
+    #[serde(default)]
+    pub turning: Vec<bool>,
 }
+
+/// Risers whose walking directions differ by more than this (degrees) turn the stair: a
+/// winder's turn a riser is 15–45°; a straight flight's risers share one direction.
+const TURNING_RISER_DEG: f64 = 3.0;
 
 impl StairInfo {
     pub(crate) fn of(s: &pointenv::Stair) -> Self {
         let foot = s.nosings.first().map_or(DVec3::ZERO, |n| (n.a + n.b) * 0.5);
+        let cos_turning = TURNING_RISER_DEG.to_radians().cos();
+        let dirs = &s.directions;
+        let turns = |j: usize, k: usize| match (dirs.get(j), dirs.get(k)) {
+            (Some(a), Some(b)) => a.dot(*b) < cos_turning,
+            _ => false,
+        };
+        let turning = (0..dirs.len())
+            .map(|k| k.checked_sub(1).is_some_and(|j| turns(j, k)) || turns(k, k + 1))
+            .collect();
         Self {
             id: s.id,
             risers: s.risers(),
             riser_m: s.rise_m() / s.risers().max(1) as f64,
             foot,
             nosings: s.nosings.iter().map(|n| [n.a, n.b]).collect(),
+            walking_line: s.walking_line.clone(),
+            turning,
         }
     }
 
     /// The nosing crossed going from `a` to `b` (either way): the one whose height lies
     /// between theirs and whose line the segment a–b crosses, nearest the segment's middle.
     pub fn nosing_between(&self, a: DVec3, b: DVec3) -> Option<[DVec3; 2]> {
+        self.riser_between(a, b).map(|k| self.nosings[k])
+    }
+
+    /// The index of [`nosing_between`](Self::nosing_between)'s riser.
+    pub fn riser_between(&self, a: DVec3, b: DVec3) -> Option<usize> {
         let (lo, hi) = (a.z.min(b.z), a.z.max(b.z));
         let mid = ((a + b) * 0.5).truncate();
         let side =
             |n: &[DVec3; 2], p: DVec3| (n[1] - n[0]).truncate().perp_dot((p - n[0]).truncate());
         self.nosings
             .iter()
+            .enumerate()
             // the nosing is at the height of the surface above its riser
-            .filter(|n| {
+            .filter(|(_, n)| {
                 let z = 0.5 * (n[0].z + n[1].z);
                 z > lo + 0.015 && z < hi + 0.015
             })
-            .filter(|n| side(n, a) * side(n, b) <= 0.0)
-            .min_by(|m, n| {
-                let d = |n: &&[DVec3; 2]| ((n[0] + n[1]) * 0.5).truncate().distance(mid);
+            .filter(|(_, n)| side(n, a) * side(n, b) <= 0.0)
+            .min_by(|(_, m), (_, n)| {
+                let d = |n: &[DVec3; 2]| ((n[0] + n[1]) * 0.5).truncate().distance(mid);
                 d(m).total_cmp(&d(n))
             })
-            .copied()
+            .map(|(k, _)| k)
     }
 }
 

@@ -517,7 +517,8 @@ fn riser_portal(
         return None;
     }
     let stair = graph.stairs().get(edge.stair?)?;
-    let [n0, n1] = stair.nosing_between(a, b)?;
+    let k = stair.riser_between(a, b)?;
+    let [n0, n1] = stair.nosings[k];
     let (n0, n1) = (n0.truncate(), n1.truncate());
     let len = n0.distance(n1);
     // too short for the body: the discs decide
@@ -528,7 +529,21 @@ fn riser_portal(
     // The nosing's ends are the flight's sides: keep the margin from them where the flight
     // is wide enough, as on the level (the half-width less what `disc_radius` keeps).
     let keep = 0.5 * len - disc_radius(0.5 * len, w, margin);
-    let (p, q) = (n0 + keep * t, n1 - keep * t);
+    let (mut lo, mut hi) = (keep, len - keep);
+    // A riser that turns the stair is crossed on the walking line or outside it, never at
+    // the narrow end of a tapered tread, where the taut string would pull it: people walk
+    // winders on a line 0.3–0.5 m from the inner edge (the stair's walking line), where
+    // the goings are the ones the codes measure.
+    let on_line = stair.turning.get(k).copied().unwrap_or(false);
+    if let Some(wl) = stair.walking_line.get(k).filter(|_| on_line) {
+        let s = (*wl - n0).dot(t).clamp(lo, hi);
+        if s < 0.5 * len {
+            lo = s;
+        } else {
+            hi = s;
+        }
+    }
+    let (p, q) = (n0 + lo * t, n0 + hi * t);
     let u = (b - a).truncate();
     Some(if u.perp_dot(p - a.truncate()) >= u.perp_dot(q - a.truncate()) { (p, q) } else { (q, p) })
 }

@@ -79,3 +79,85 @@ fn the_trajectory_runs_straight_up_a_flight() {
         assert!(worst <= 0.005, "going {going} width {width} rot {rotation}: off by {worst:.3} m");
     }
 }
+
+/// How far inside the walking line S^0 may cross a winder's riser (m): the taut string
+/// passes each turning riser's portal at or outside the walking line, and the spline
+/// through its half-step samples, kept in the tread nodes' discs, rounds the corner there
+/// by up to 8 cm (the first winder, for a child's half-width). Before S^0 kept to the
+/// walking line it crossed 5–15 cm inside it, at 0.37–0.42 m from the narrow end.
+const ROUNDING_M: f64 = 0.08;
+
+/// Where the segment `p`–`q` crosses the segment `a`–`b` on the plan, as a share of `a`–`b`.
+fn crossing(p: glam::DVec2, q: glam::DVec2, a: glam::DVec2, b: glam::DVec2) -> Option<f64> {
+    let (r, s) = (q - p, b - a);
+    let den = r.perp_dot(s);
+    if den.abs() < 1e-12 {
+        return None;
+    }
+    let t = (a - p).perp_dot(s) / den;
+    let u = (a - p).perp_dot(r) / den;
+    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then_some(u)
+}
+
+/// On winders the target trajectory crosses each turning riser on the stair's walking line
+/// or outside it (0.5 m from the narrow end, the centre on a stair narrower than 1 m), never
+/// at the narrow end where the taut string would cut the corner and the goings are too
+/// short to stand on. Winders turning either way, 1.1–1.4 m wide, up and down, for an
+/// adult's and a child's half-width.
+#[test]
+fn the_trajectory_crosses_winders_on_the_walking_line() {
+    use pointenv::synth::{StairShape, StairSpec, Turn};
+    use routegraph::{plan_route, PlanOptions};
+    let cases = [(Turn::Left, 1.1, 1), (Turn::Right, 1.4, 2), (Turn::Left, 1.4, 3)];
+    for (turn, width, seed) in cases {
+        let spec = StairSpec { turn, ..StairSpec::new(StairShape::Winder, 0.17, 0.28, width) };
+        let b = SyntheticBuilding::stair_case(spec).expect("stair case");
+        let cloud = b
+            .scan(&ScanOptions { target_points: 800_000, seed, ..ScanOptions::default() })
+            .expect("scan");
+        let model = EnvironmentBuilder::default().build(&cloud).expect("model");
+        let params = GraphParams::for_environment(model.params());
+        let graph = RouteGraph::build(&model, &params).expect("graph");
+        let stair = graph.stairs().iter().find(|s| s.turning.contains(&true)).expect("winders");
+        let place = |n: &str| glam::DVec3::from(b.truth().places[n]);
+        // the adult's half-width, and a child's (0.22 m: narrower bodies cut closer in)
+        let child =
+            RouteProfile { name: "child".into(), half_width_m: 0.22, ..RouteProfile::adult() };
+        for profile in [RouteProfile::adult(), child] {
+            for (from, to) in [("bottom", "top"), ("top", "bottom")] {
+                let what = format!("{turn:?} {width} m {} {from} → {to}", profile.name);
+                let plan = plan_route(
+                    &model,
+                    &graph,
+                    place(from),
+                    place(to),
+                    &profile,
+                    &PlanOptions::default(),
+                )
+                .unwrap_or_else(|e| panic!("{what}: {e}"));
+                let line: Vec<glam::DVec2> =
+                    plan.trajectory.points.iter().map(|p| p.truncate()).collect();
+                let mut checked = 0;
+                for (k, n) in stair.nosings.iter().enumerate().filter(|(k, _)| stair.turning[*k]) {
+                    let (a, z) = (n[0].truncate(), n[1].truncate());
+                    let len = a.distance(z);
+                    let wl = (stair.walking_line[k] - a).dot((z - a) / len);
+                    // from the nosing's inner end: the one nearer the walking line
+                    let near_a = wl < 0.5 * len;
+                    let inner_wl = if near_a { wl } else { len - wl };
+                    let from_inner = |u: f64| if near_a { u * len } else { (1.0 - u) * len };
+                    let at = line.windows(2).find_map(|w| crossing(w[0], w[1], a, z));
+                    let Some(u) = at else { continue };
+                    checked += 1;
+                    let d = from_inner(u);
+                    // (the spline through half-step samples rounds the turn by a few cm)
+                    assert!(
+                        d >= inner_wl - ROUNDING_M,
+                        "{what}: riser {k} crossed {d:.3} m from the narrow end, the walking line is at {inner_wl:.3} m"
+                    );
+                }
+                assert!(checked >= 2, "{what}: {checked} turning risers crossed");
+            }
+        }
+    }
+}
