@@ -196,3 +196,30 @@ fn a_winder_stair_turns_a_quarter() {
     assert!((s.turn_deg() - 90.0).abs() < 3.0, "{}", s.turn_deg());
     assert!((s.walking_line_offset_m - 0.5).abs() < 0.02, "{}", s.walking_line_offset_m);
 }
+
+/// Two risers are never taken for one: at a winder's narrow end the treads two risers
+/// apart touch, and beside an open side a tread touches the floor below the one under it.
+/// The chain then once climbed 0.30 m "risers" over a tread (two scans, at 1 M points,
+/// where it did), and a report showed a false riser violation.
+#[test]
+fn a_chain_takes_every_tread_not_one_riser_over_two() {
+    let cases = [
+        (StairShape::L, Turn::Left, 1.0, Walls::None, 2),
+        (StairShape::Winder, Turn::Left, 0.7, Walls::Both, 1),
+    ];
+    for (shape, turn, width, walls, seed) in cases {
+        let spec =
+            StairSpec { turn, walls, risers: Some(12), ..StairSpec::new(shape, 0.15, 0.30, width) };
+        let b = SyntheticBuilding::stair_case(spec).expect("stair case");
+        let cloud = b
+            .scan(&ScanOptions { target_points: 1_000_000, seed, ..ScanOptions::default() })
+            .expect("scan");
+        let m = EnvironmentBuilder::default().build(&cloud).expect("model");
+        let errors = flight_errors(&m, b.truth());
+        assert!(errors.is_empty(), "{shape:?} seed {seed}: {errors:?}");
+        for s in m.stairs() {
+            let worst = s.riser_heights_m.iter().copied().fold(0.0, f64::max);
+            assert!(worst < 0.15 + TOL_M, "{shape:?} seed {seed}: a riser of {worst:.3} m");
+        }
+    }
+}

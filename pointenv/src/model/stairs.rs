@@ -100,12 +100,17 @@ impl Riser {
 pub(crate) fn find(model: &EnvironmentModel, contacts: &Contacts) -> Vec<Stair> {
     let risers = risers(model, contacts);
     let steps = Steps::new(model, &risers);
+    // Every chain, longest first: where a tread's region touches the floor below the one
+    // under it (an open side, a sparse tread), a chain may also start with one riser over
+    // two; the chain through every tread is the longer.
+    let mut chains: Vec<Vec<Riser>> = risers
+        .iter()
+        .filter(|first| steps.starts_a_stair(first))
+        .filter_map(|first| steps.follow(first))
+        .collect();
+    chains.sort_by_key(|c| std::cmp::Reverse(c.len()));
     let mut stairs: Vec<Stair> = Vec::new();
-    for first in &risers {
-        if !steps.starts_a_stair(first) {
-            continue;
-        }
-        let Some(chain) = steps.follow(first) else { continue };
+    for chain in chains {
         if stairs.iter().any(|s| s.treads.iter().any(|t| chain.iter().any(|r| r.upper == *t))) {
             continue;
         }
@@ -179,7 +184,9 @@ impl<'a> Steps<'a> {
     }
 
     /// The chain of risers from `first` up to a surface that is not a tread, or `None` when
-    /// it ends on a tread (a furniture top) or turns by more than a winder.
+    /// it ends on a tread (a furniture top) or turns by more than a winder. From each tread
+    /// the lowest riser on is taken (then the longest contact): at winders' narrow ends
+    /// the treads two risers apart touch too, and that riser would pass over a tread.
     fn follow(&self, first: &Riser) -> Option<Vec<Riser>> {
         let mut chain = vec![first.clone()];
         while chain.len() < MAX_RISERS {
@@ -187,7 +194,13 @@ impl<'a> Steps<'a> {
             let next = self
                 .up_from(prev.upper)
                 .filter(|r| Self::follows(prev, r) && chain.iter().all(|c| c.lower != r.upper))
-                .max_by_key(|r| r.contact.pairs.len())?;
+                .min_by(|a, b| {
+                    let (ha, hb) = (a.height(), b.height());
+                    let same = (ha - hb).abs() < MIN_RISER_M;
+                    let by_height =
+                        if same { std::cmp::Ordering::Equal } else { ha.total_cmp(&hb) };
+                    by_height.then(b.contact.pairs.len().cmp(&a.contact.pairs.len()))
+                })?;
             chain.push(next.clone());
             if !self.is_step(next) {
                 return Some(chain);
