@@ -131,8 +131,7 @@ fn assert_rule_findings(what: &str, riser: f64, goings: &[f64], e: &Evaluation) 
 /// Either way the stair's rule findings are right. Short treads (a 0.20 m going is shorter
 /// than the foot) and narrow flights were where the route graph used to find no way up;
 /// tread edges at the voxel column, not the nosing, were where the feet found no room. The
-/// cases not yet right are listed in `SCANNED_GAPS` (measurement) and `WALK_GAPS` (a
-/// profile's walk).
+/// walks not yet right are listed in `WALK_GAPS`.
 #[test]
 fn each_body_walks_the_scanned_stairs_it_can_and_is_refused_the_others() {
     let mut failed = Vec::new();
@@ -182,34 +181,11 @@ const WALK_GAPS: [(&str, Scanned); 3] = [
     ("elderly", (StairShape::Winder, Turn::Right, 0.19, 0.26, 0.7, Walls::Both, 2)),
 ];
 
-/// The known gaps: run with `--ignored --nocapture` to see what stops each (or which
-/// check fails).
-#[test]
-#[ignore = "known gaps of issue 11 on scanned stairs: prints each"]
-fn scanned_gaps() {
-    for c in SCANNED_GAPS {
-        let (what, case) = scanned_case(c);
-        let (evaluations, goings) = evaluate_both_ways(&case);
-        for (dir, e) in ["up", "down"].into_iter().zip(evaluations) {
-            let what = format!("{what} {dir}");
-            let check = std::panic::catch_unwind(|| {
-                assert!(e.reachable, "{what}: {:?}", e.reason);
-                assert!(e.steps.unwrap_or(0) >= 6, "{what}: {:?} steps for 12 risers", e.steps);
-                assert_rule_findings(&what, c.2, &goings, &e);
-            });
-            match check {
-                Ok(()) => println!("{what}: passes"),
-                Err(e) => println!("{}", e.downcast_ref::<String>().cloned().unwrap_or_default()),
-            }
-        }
-    }
-}
-
 /// A scanned stair case: shape, turn, riser, going, width (m), walls, scan seed.
 type Scanned = (StairShape, Turn, f64, f64, f64, Walls, u64);
 
 #[rustfmt::skip]
-const SCANNED: [Scanned; 21] = [
+const SCANNED: [Scanned; 22] = [
     (StairShape::Straight, Turn::Left, 0.15, 0.30, 0.7, Walls::Both, 1),
     (StairShape::Straight, Turn::Right, 0.19, 0.26, 1.1, Walls::Left, 2),
     (StairShape::Straight, Turn::Left, 0.23, 0.20, 1.0, Walls::None, 1),
@@ -231,13 +207,6 @@ const SCANNED: [Scanned; 21] = [
     (StairShape::Winder, Turn::Right, 0.19, 0.26, 0.7, Walls::Both, 2),
     (StairShape::Winder, Turn::Right, 0.19, 0.26, 1.0, Walls::None, 1),
     (StairShape::Winder, Turn::Left, 0.23, 0.20, 0.7, Walls::Both, 2),
-];
-
-/// Scanned stairs whose walk is right both ways but whose measurement is not (issue 11
-/// stays open on it): a winder tread measures 0.187 m for 0.20 m (its front 13 mm taken
-/// by the tread below, bridged under its nosing).
-#[rustfmt::skip]
-const SCANNED_GAPS: [Scanned; 1] = [
     (StairShape::Winder, Turn::Left, 0.23, 0.20, 1.1, Walls::Left, 1),
 ];
 
@@ -246,12 +215,6 @@ fn scanned_case(c: Scanned) -> (String, Case) {
     let spec = StairSpec { turn, risers: Some(12), ..spec(shape, riser, going, width, walls) };
     let what = format!("{shape:?} {turn:?} r {riser} g {going} w {width} {walls:?} seed {seed}");
     (what, Case { spec, seed })
-}
-
-/// The adult's evaluation bottom → top and top → bottom of `case`, and the true goings of
-/// its treads on the walking line.
-fn evaluate_both_ways(case: &Case) -> ([Evaluation; 2], Vec<f64>) {
-    evaluate_both_ways_on(&scanned(case), Profile::adult())
 }
 
 /// `profile`'s evaluation bottom → top and top → bottom of a scanned stair case, and the

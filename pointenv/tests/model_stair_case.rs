@@ -223,3 +223,23 @@ fn a_chain_takes_every_tread_not_one_riser_over_two() {
         }
     }
 }
+
+/// A straight run whose risers' faces no scanner saw well (the upper flight of a winder
+/// stair, walled on one side) is measured in its neighbouring run's direction when its
+/// contacts lie along it: its contacts' offsets leaned 13° there, and one going read
+/// 0.187 m for 0.20 m (a false tread violation).
+#[test]
+fn a_run_no_scanner_saw_well_is_measured_square() {
+    let spec = StairSpec {
+        walls: Walls::Left,
+        risers: Some(12),
+        ..StairSpec::new(StairShape::Winder, 0.23, 0.20, 1.1)
+    };
+    let b = SyntheticBuilding::stair_case(spec).expect("stair case");
+    let cloud = b
+        .scan(&ScanOptions { target_points: 1_000_000, seed: 1, ..ScanOptions::default() })
+        .expect("scan");
+    let m = EnvironmentBuilder::default().build(&cloud).expect("model");
+    let errors = flight_errors(&m, b.truth());
+    assert!(errors.is_empty(), "{errors:?}");
+}

@@ -299,9 +299,24 @@ fn measure(model: &EnvironmentModel, chain: &[Riser]) -> Option<Stair> {
     let faces: Vec<Vec<DVec3>> =
         chain.iter().zip(&towards).map(|(r, &d)| face_points(model, r, d)).collect();
     let straight = runs.len() == 1;
+    // Each run's direction from its faces; a run whose faces no scanner saw well takes a
+    // neighbouring run's, where that is within a straight run's spread of its own contacts'
+    // line (the sparse run then is the same flight, split by its ragged contacts), else
+    // its contacts' line.
+    let seen: Vec<Option<DVec2>> =
+        runs.iter().map(|(range, seed)| run_direction(&faces[range.clone()], *seed)).collect();
+    let cos_straight = STRAIGHT_DEG.to_radians().cos();
     let mut dirs = Vec::with_capacity(chain.len());
-    for (range, seed_dir) in &runs {
-        dirs.extend(vec![run_direction(&faces[range.clone()], *seed_dir); range.len()]);
+    for (k, (range, seed_dir)) in runs.iter().enumerate() {
+        let own = contact_line_normal(model, &chain[range.clone()], *seed_dir).unwrap_or(*seed_dir);
+        let neighbour = [k.checked_sub(1), Some(k + 1)]
+            .into_iter()
+            .flatten()
+            .filter_map(|j| seen.get(j).copied().flatten())
+            .filter(|n| n.dot(own) >= cos_straight)
+            .max_by(|a, b| a.dot(own).total_cmp(&b.dot(own)));
+        let d = seen[k].or(neighbour).unwrap_or(own);
+        dirs.extend(vec![d; range.len()]);
     }
     // Each riser's position along its direction: its face's median, or, without a face
     // seen, half way between the columns on both sides of the contact.
@@ -394,15 +409,68 @@ fn straight_runs(chain: &[Riser]) -> Vec<(std::ops::Range<usize>, DVec2)> {
     runs
 }
 
-/// A straight run's walking direction: its risers' face normals summed, or its contacts'
-/// direction when no face is seen well.
-fn run_direction(faces: &[Vec<DVec3>], seed_dir: DVec2) -> DVec2 {
+/// A straight run's walking direction: its risers' face normals summed; `None` when no
+/// face is seen well.
+fn run_direction(faces: &[Vec<DVec3>], seed_dir: DVec2) -> Option<DVec2> {
     faces
         .iter()
         .filter_map(|f| face_normal(f, seed_dir))
         .fold(DVec2::ZERO, |acc, n| acc + n)
         .try_normalize()
-        .unwrap_or(seed_dir)
+}
+
+/// A straight run's walking direction from its contacts' lines: the normal (toward
+/// `towards`) of the line the middles of each riser's column pairs lie along, their
+/// spreads about each riser's own mean summed. The contacts' offsets summed (the seed)
+/// lean by 10–15° on a sparsely scanned tread whose columns end raggedly on one side;
+/// the line through the pairs does not. `None` where the middles spread along no line.
+fn contact_line_normal(
+    model: &EnvironmentModel,
+    risers: &[Riser],
+    towards: DVec2,
+) -> Option<DVec2> {
+    /// The middles must spread this many times more along the line than across it.
+    const MIN_ELONGATION: f64 = 10.0;
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for r in risers {
+        let mids: Vec<DVec2> = r
+            .contact
+            .pairs
+            .iter()
+            .map(|&(p, q)| {
+                0.5 * (model.grid.column_centre(p.0, p.1) + model.grid.column_centre(q.0, q.1))
+            })
+            .collect();
+        let n = mids.len() as f64;
+        if n < 2.0 {
+            continue;
+        }
+        let mean = mids.iter().fold(DVec2::ZERO, |a, &m| a + m) / n;
+        for m in &mids {
+            let d = *m - mean;
+            sxx += d.x * d.x;
+            sxy += d.x * d.y;
+            syy += d.y * d.y;
+        }
+    }
+    // the major axis of the 2 × 2 spread, and its eigenvalues
+    let half_trace = 0.5 * (sxx + syy);
+    let det = sxx * syy - sxy * sxy;
+    let root = (half_trace * half_trace - det).max(0.0).sqrt();
+    let (major, minor) = (half_trace + root, half_trace - root);
+    if !(major > MIN_ELONGATION * minor.max(1e-12)) {
+        return None;
+    }
+    let along = if sxy.abs() > 1e-12 {
+        DVec2::new(major - syy, sxy)
+    } else if sxx >= syy {
+        DVec2::X
+    } else {
+        DVec2::Y
+    }
+    .try_normalize()?;
+    let normal = along.perp();
+    Some(if normal.dot(towards) >= 0.0 { normal } else { -normal })
 }
 
 /// A riser's position along `dir`: its face's median, or, with too few face points, half
