@@ -407,11 +407,13 @@ mod forwards {
             let off = angle_deg(last, t - s);
             prop_assert!(off <= TURN_DEG, "S^0 arrives {off:.0}° off the way from {s} to {t}: {:?}", &pts[pts.len().saturating_sub(4)..]);
             // About the straight line: S^0 bends only to keep its margin off the walls
-            // where an end is near one (at most 0.15 m out and back).
-            // Away from the walls it is the straight line.
+            // where an end is near one (at most 0.15 m out and back at each such end; a
+            // wheelchair's start 0.71 m from one wall and goal 0.72 m from another took
+            // 0.26 m for both). Away from the walls it is the straight line.
             let len = p.trajectory.length_m();
-            let off_walls = |q: DVec2| q.min_element().min(6.0 - q.max_element()) >= 0.9;
-            let slack = if off_walls(s) && off_walls(t) { 0.02 } else { 0.15 };
+            let near_wall = |q: DVec2| q.min_element().min(6.0 - q.max_element()) < 0.9;
+            let ends_near = f64::from(u8::from(near_wall(s)) + u8::from(near_wall(t)));
+            let slack = 0.02 + 0.15 * ends_near;
             prop_assert!(len <= s.distance(t) * 1.02 + slack, "S^0 {len} m for {} m", s.distance(t));
         }
     }

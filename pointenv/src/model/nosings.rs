@@ -58,8 +58,7 @@ impl Edge {
 
     /// `s` lies at the height of one of the two treads.
     fn holds(&self, s: &ColumnSurface) -> bool {
-        let (z, tol) = (f64::from(s.z), self.tolerance_m());
-        (z - self.lower.1).abs() <= tol || (z - self.upper.1).abs() <= tol
+        at_either(s, (self.lower.1, self.upper.1), self.tolerance_m())
     }
 
     /// Signed distance of `xy` from the nosing line (positive on the upper side), when its
@@ -89,10 +88,15 @@ impl Side {
     /// surface between them, a tread the detector's riser passed over, is kept).
     #[inline]
     pub fn replaces(&self, s: &ColumnSurface) -> bool {
-        let z = f64::from(s.z);
-        (z - self.heights.0).abs() <= self.tolerance_m
-            || (z - self.heights.1).abs() <= self.tolerance_m
+        at_either(s, self.heights, self.tolerance_m)
     }
+}
+
+/// `s` lies within `tolerance` of either of `heights`.
+#[inline]
+fn at_either(s: &ColumnSurface, heights: (f64, f64), tolerance: f64) -> bool {
+    let z = f64::from(s.z);
+    (z - heights.0).abs() <= tolerance || (z - heights.1).abs() <= tolerance
 }
 
 /// The nosing lines of a model's stairs, indexed by the columns near them.

@@ -429,9 +429,10 @@ fn contact_line_normal(
     risers: &[Riser],
     towards: DVec2,
 ) -> Option<DVec2> {
-    /// The middles must spread this many times more along the line than across it.
-    const MIN_ELONGATION: f64 = 10.0;
-    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    /// The middles must spread this many times farther along the line than across it
+    /// (standard deviations): a riser's pairs lie one column deep along a metre.
+    const MIN_ELONGATION: f64 = 3.0;
+    let mut spread = Spread::default();
     for r in risers {
         let mids: Vec<DVec2> = r
             .contact
@@ -441,36 +442,56 @@ fn contact_line_normal(
                 0.5 * (model.grid.column_centre(p.0, p.1) + model.grid.column_centre(q.0, q.1))
             })
             .collect();
-        let n = mids.len() as f64;
-        if n < 2.0 {
-            continue;
-        }
-        let mean = mids.iter().fold(DVec2::ZERO, |a, &m| a + m) / n;
-        for m in &mids {
-            let d = *m - mean;
-            sxx += d.x * d.x;
-            sxy += d.x * d.y;
-            syy += d.y * d.y;
+        if mids.len() >= 2 {
+            spread.add(&mids);
         }
     }
-    // the major axis of the 2 × 2 spread, and its eigenvalues
-    let half_trace = 0.5 * (sxx + syy);
-    let det = sxx * syy - sxy * sxy;
-    let root = (half_trace * half_trace - det).max(0.0).sqrt();
-    let (major, minor) = (half_trace + root, half_trace - root);
-    if !(major > MIN_ELONGATION * minor.max(1e-12)) {
-        return None;
+    spread.line_normal(MIN_ELONGATION, towards)
+}
+
+/// Second moments of points on the plan, each group's about its own mean, summed.
+#[derive(Debug, Default)]
+struct Spread {
+    sxx: f64,
+    sxy: f64,
+    syy: f64,
+}
+
+impl Spread {
+    /// Adds `points` about their mean.
+    fn add(&mut self, points: &[DVec2]) {
+        let n = points.len().max(1) as f64;
+        let mean = points.iter().fold(DVec2::ZERO, |a, &p| a + p) / n;
+        for p in points {
+            let d = *p - mean;
+            self.sxx += d.x * d.x;
+            self.sxy += d.x * d.y;
+            self.syy += d.y * d.y;
+        }
     }
-    let along = if sxy.abs() > 1e-12 {
-        DVec2::new(major - syy, sxy)
-    } else if sxx >= syy {
-        DVec2::X
-    } else {
-        DVec2::Y
+
+    /// The unit normal (toward `towards`) of the line the points spread along, when they
+    /// spread at least `elongation` times as far along it as across it (standard
+    /// deviations): the eigenvector of the 2 × 2 spread's smaller eigenvalue.
+    fn line_normal(&self, elongation: f64, towards: DVec2) -> Option<DVec2> {
+        let Spread { sxx, sxy, syy } = *self;
+        let tr = sxx + syy;
+        let det = sxx * syy - sxy * sxy;
+        let disc = (tr * tr * 0.25 - det).max(0.0).sqrt();
+        let (major, minor) = (tr * 0.5 + disc, tr * 0.5 - disc);
+        if major <= 0.0 || minor * elongation * elongation > major {
+            return None;
+        }
+        let v = if sxy.abs() > 1e-12 {
+            DVec2::new(minor - syy, sxy)
+        } else if sxx < syy {
+            DVec2::X
+        } else {
+            DVec2::Y
+        };
+        let v = v.try_normalize()?;
+        Some(if v.dot(towards) < 0.0 { -v } else { v })
     }
-    .try_normalize()?;
-    let normal = along.perp();
-    Some(if normal.dot(towards) >= 0.0 { normal } else { -normal })
 }
 
 /// A riser's position along `dir`: its face's median, or, with too few face points, half
@@ -596,33 +617,9 @@ fn face_normal(points: &[DVec3], towards: DVec2) -> Option<DVec2> {
     if points.len() < MIN_FACE_POINTS {
         return None;
     }
-    let n = points.len() as f64;
-    let mean = points.iter().fold(DVec2::ZERO, |a, p| a + p.truncate()) / n;
-    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
-    for p in points {
-        let d = p.truncate() - mean;
-        sxx += d.x * d.x;
-        sxy += d.x * d.y;
-        syy += d.y * d.y;
-    }
-    // Eigen-decomposition of the 2 × 2 covariance.
-    let tr = sxx + syy;
-    let det = sxx * syy - sxy * sxy;
-    let disc = (tr * tr * 0.25 - det).max(0.0).sqrt();
-    let (major, minor) = (tr * 0.5 + disc, tr * 0.5 - disc);
-    if major <= 0.0 || minor * MIN_ELONGATION * MIN_ELONGATION > major {
-        return None;
-    }
-    // Eigenvector of the minor eigenvalue.
-    let v = if sxy.abs() > 1e-12 {
-        DVec2::new(minor - syy, sxy)
-    } else if sxx < syy {
-        DVec2::X
-    } else {
-        DVec2::Y
-    };
-    let v = v.try_normalize()?;
-    Some(if v.dot(towards) < 0.0 { -v } else { v })
+    let mut spread = Spread::default();
+    spread.add(&points.iter().map(|p| p.truncate()).collect::<Vec<_>>());
+    spread.line_normal(MIN_ELONGATION, towards)
 }
 
 #[cfg(test)]
