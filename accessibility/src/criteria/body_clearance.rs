@@ -139,7 +139,7 @@ pub fn min_body_clearance(
     frame_stride: usize,
     search_radius_m: f64,
 ) -> Option<(f64, DVec3, &'static str)> {
-    nearest_approach(ctx, frame_stride, search_radius_m).map(|a| (a.clearance_m, a.at, a.segment))
+    closest(ctx, frame_stride, search_radius_m).map(|a| (a.clearance_m, a.at, a.segment))
 }
 
 /// The body's smallest clearance over the walk's frames (every `frame_stride`-th), with
@@ -150,6 +150,18 @@ pub fn nearest_approach(
     frame_stride: usize,
     search_radius_m: f64,
 ) -> Option<Approach> {
+    closest(ctx, frame_stride, search_radius_m)
+        .map(|a| Approach { reach_m: reach_of(ctx, frame_stride), ..a })
+}
+
+/// The body's sideways reach in `ctx`'s walk ([`lateral_reach`]); NaN without one.
+fn reach_of(ctx: &Context, frame_stride: usize) -> f64 {
+    let (Some(walk), Some(body)) = (ctx.walk, ctx.body) else { return f64::NAN };
+    lateral_reach(walk, body, frame_stride).unwrap_or(f64::NAN)
+}
+
+/// [`nearest_approach`] without the sideways reach (NaN): the frames' pass alone.
+fn closest(ctx: &Context, frame_stride: usize, search_radius_m: f64) -> Option<Approach> {
     let (walk, body) = (ctx.walk?, ctx.body?);
     let sk = body.skeleton();
     let s = body.dimensions().stature_m / REFERENCE_STATURE_M;
@@ -199,7 +211,6 @@ pub fn nearest_approach(
             reach_m: f64::NAN,
         })
     })
-    .map(|a| Approach { reach_m: lateral_reach(walk, body, frame_stride).unwrap_or(f64::NAN), ..a })
 }
 
 /// Straight level steps (turning less than this, radians) show the body's own width.
@@ -277,7 +288,9 @@ impl Criterion for BodyClearance {
     }
 
     fn evaluate(&self, ctx: &Context, out: &mut Vec<Finding>) {
-        let Some(approach) = nearest_approach(ctx, self.frame_stride, self.search_radius_m) else {
+        // (the sideways reach, a second pass over the walk's first straight steps, is only
+        // needed to say whose a contact is)
+        let Some(approach) = closest(ctx, self.frame_stride, self.search_radius_m) else {
             return;
         };
         let Approach { clearance_m: clear, at, segment, .. } = approach;
@@ -308,7 +321,7 @@ impl Criterion for BodyClearance {
             // Whose finding: the building's where the way leaves the body less room beside
             // S^0 than it reaches; the walk's where there was room and the walker left the
             // line (a corner cut or overshot). Only the first is a warning.
-            let need = approach.reach_m;
+            let need = reach_of(ctx, self.frame_stride);
             match room_at(ctx, approach.pelvis) {
                 Some((room, off)) if need.is_finite() && room >= need => {
                     f.element = Some(Finding::WALK_ELEMENT.into());

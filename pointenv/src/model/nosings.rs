@@ -20,7 +20,7 @@
 use glam::DVec2;
 use rustc_hash::FxHashMap;
 
-use super::surface::{ColumnSurface, SurfaceIndex};
+use super::surface::{by_column, ColumnSurface, SurfaceIndex};
 use super::voxel::{pack_column, VoxelGrid};
 use super::Stair;
 use crate::query::RegionId;
@@ -185,19 +185,8 @@ impl NosingIndex {
                 }
             }
         }
-        pairs.sort_unstable();
-        let mut map = FxHashMap::default();
-        let mut by_column = Vec::with_capacity(pairs.len());
-        let mut i = 0;
-        while i < pairs.len() {
-            let key = pairs[i].0;
-            let start = by_column.len() as u32;
-            while i < pairs.len() && pairs[i].0 == key {
-                by_column.push(pairs[i].1);
-                i += 1;
-            }
-            map.insert(key, (start, by_column.len() as u32));
-        }
+        pairs.sort_unstable(); // each column's edges in index order
+        let (map, by_column) = by_column(pairs);
         NosingIndex { edges, map, by_column }
     }
 

@@ -308,14 +308,17 @@ fn measure(model: &EnvironmentModel, chain: &[Riser]) -> Option<Stair> {
     let cos_straight = STRAIGHT_DEG.to_radians().cos();
     let mut dirs = Vec::with_capacity(chain.len());
     for (k, (range, seed_dir)) in runs.iter().enumerate() {
-        let own = contact_line_normal(model, &chain[range.clone()], *seed_dir).unwrap_or(*seed_dir);
-        let neighbour = [k.checked_sub(1), Some(k + 1)]
-            .into_iter()
-            .flatten()
-            .filter_map(|j| seen.get(j).copied().flatten())
-            .filter(|n| n.dot(own) >= cos_straight)
-            .max_by(|a, b| a.dot(own).total_cmp(&b.dot(own)));
-        let d = seen[k].or(neighbour).unwrap_or(own);
+        let d = seen[k].unwrap_or_else(|| {
+            let own =
+                contact_line_normal(model, &chain[range.clone()], *seed_dir).unwrap_or(*seed_dir);
+            [k.checked_sub(1), Some(k + 1)]
+                .into_iter()
+                .flatten()
+                .filter_map(|j| seen.get(j).copied().flatten())
+                .filter(|n| n.dot(own) >= cos_straight)
+                .max_by(|a, b| a.dot(own).total_cmp(&b.dot(own)))
+                .unwrap_or(own)
+        });
         dirs.extend(vec![d; range.len()]);
     }
     // Each riser's position along its direction: its face's median, or, without a face

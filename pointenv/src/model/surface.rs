@@ -22,20 +22,9 @@ pub(crate) struct SurfaceIndex {
 
 impl SurfaceIndex {
     /// Build from `(ix, iy, surface)` triples in any order.
-    pub fn build(mut items: Vec<(u64, u64, ColumnSurface)>) -> Self {
-        items.sort_unstable_by_key(|&(x, y, _)| pack_column(x, y));
-        let mut map = FxHashMap::default();
-        let mut entries = Vec::with_capacity(items.len());
-        let mut i = 0;
-        while i < items.len() {
-            let key = pack_column(items[i].0, items[i].1);
-            let start = entries.len() as u32;
-            while i < items.len() && pack_column(items[i].0, items[i].1) == key {
-                entries.push(items[i].2);
-                i += 1;
-            }
-            map.insert(key, (start, entries.len() as u32));
-        }
+    pub fn build(items: Vec<(u64, u64, ColumnSurface)>) -> Self {
+        let (map, entries) =
+            by_column(items.into_iter().map(|(x, y, s)| (pack_column(x, y), s)).collect());
         Self { map, entries }
     }
 
@@ -56,4 +45,18 @@ impl SurfaceIndex {
             (super::voxel::unpack_column(key), &self.entries[s as usize..e as usize])
         })
     }
+}
+
+/// `(packed column, item)` pairs in any order grouped by column: each column's range into
+/// the items.
+pub(crate) fn by_column<T: Copy>(mut items: Vec<(u64, T)>) -> (FxHashMap<u64, (u32, u32)>, Vec<T>) {
+    items.sort_unstable_by_key(|&(key, _)| key);
+    let mut map = FxHashMap::default();
+    let mut entries = Vec::with_capacity(items.len());
+    for group in items.chunk_by(|a, b| a.0 == b.0) {
+        let start = entries.len() as u32;
+        entries.extend(group.iter().map(|&(_, t)| t));
+        map.insert(group[0].0, (start, entries.len() as u32));
+    }
+    (map, entries)
 }
